@@ -245,3 +245,30 @@ def test_optimize_cli_bad_input_exits_2(tmp_path, capsys, args, word):
     err = capsys.readouterr().err
     assert word in err and "Traceback" not in err
     assert not out.exists()
+
+
+def test_optimize_cli_default_mesh_is_12(tmp_path, monkeypatch):
+    """Regression of the default: without --mesh the command solves one mesh of 12
+    intervals per burn (the hot-staged shipped file converges on 12, not on 8: the slow
+    ``test_seed_launcher_optimum_on_target_orbit``). The 6-DOF guess flight and the solve
+    are replaced by stand-ins that record their arguments (no physics is checked here)."""
+    import hylaunch.cases.launcher as launcher_mod
+    import hylaunch.studies.optimal.ascent_run as run_mod
+    from hylaunch.cli import main
+    from hylaunch.cli.optimize import DEFAULT_MESH
+
+    seen = {}
+
+    class _Stop(Exception):
+        pass
+
+    def fake_optimise(case, flight, opts, meshes, **kw):
+        seen["meshes"] = meshes
+        raise _Stop
+
+    monkeypatch.setattr(launcher_mod, "fly_launcher", lambda case: None)
+    monkeypatch.setattr(run_mod, "optimise_ascent", fake_optimise)
+    with pytest.raises(_Stop):
+        main(["optimize", str(SEED), "--out", str(tmp_path / "o")])
+    assert DEFAULT_MESH == 12
+    assert seen["meshes"] == (12,)

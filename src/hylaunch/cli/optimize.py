@@ -40,6 +40,10 @@ def _meshes(text: str) -> tuple[int, ...]:
     return m
 
 
+#: default intervals per burn phase: the hot-staged shipped launcher reaches IPOPT's
+#: iteration limit on 8 and converges on 12 (``test_seed_launcher_optimum_on_target_orbit``)
+DEFAULT_MESH = 12
+
 #: valid ranges of the ascent limits, SI (q alpha [Pa rad], q [Pa], axial [m/s^2], [W/m^2])
 KPA_DEG = 1e3 * math.pi / 180.0
 Q_ALPHA_RANGE = (1.0 * KPA_DEG, 1e4 * KPA_DEG)
@@ -95,9 +99,9 @@ def optimize(
         typer.Option(
             "--mesh",
             metavar="N[,N...]",
-            help="intervals per burn phase, coarse to fine (e.g. 8,24)",
+            help="intervals per burn phase, coarse to fine (e.g. 12,24)",
         ),
-    ] = "8",
+    ] = str(DEFAULT_MESH),
     hessian: Annotated[
         str, typer.Option("--hessian", metavar="NAME", help="exact or lbfgs")
     ] = "exact",
