@@ -30,6 +30,7 @@ if str(TOOLS) not in sys.path:
 
 from docs_common import EX, GEN, HELP_WIDTH, ROOT, command_line, fly, g, run, table  # noqa: E402
 from docs_pages import PAGES_FAST, PAGES_SLOW  # noqa: E402
+from docs_results import RESULTS, RESULTS_FAST  # noqa: E402
 from docs_studies import BENCH, STUDIES  # noqa: E402
 
 # ----------------------------------------------------------------------------- fast
@@ -132,6 +133,7 @@ FAST: dict[str, Callable[[], dict[str, str]]] = {
     "catalog": catalog,
     "motor_stage3": motor_stage3,
     **PAGES_FAST,
+    **RESULTS_FAST,
 }
 
 # ----------------------------------------------------------------------------- slow
@@ -299,6 +301,7 @@ SLOW: dict[str, Callable[[], dict[str, str]]] = {
     "gnc_robustness": gnc_robustness,
     **PAGES_SLOW,
     **STUDIES,
+    **RESULTS,
 }
 
 

@@ -14,6 +14,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from docs_common import EX, command_line, fly, g, run, table
+from docs_results import RESULTS_BENCH
 
 
 def rocketpy_comparison() -> dict[str, str]:
@@ -402,4 +403,5 @@ def bench_along_track() -> dict[str, str]:
 BENCH: dict[str, Callable[[], dict[str, str]]] = {
     "bench_vs_rocketpy": bench_vs_rocketpy,
     "bench_along_track": bench_along_track,
+    **RESULTS_BENCH,
 }
