@@ -243,6 +243,32 @@ def test_allocation_never_exceeds_limits_and_reports_saturation():
     assert res.rcs_torque_N_m[0] == pytest.approx(rcs[0])
 
 
+def test_allocation_reports_clipped_vanes_covered_by_rcs():
+    """Closed form: a pitch demand M_y over a pair of effectiveness k_p needs the common
+    mode M_y / k_p; beyond the 20 deg stop the vanes are clipped there, the RCS makes up
+    M_y - k_p lim within its torque, so the moment is achieved (not saturated) but the
+    pitch axis is reported clipped; inside the stop, or with the vanes handed off (k_p =
+    0, everything to the RCS), nothing is clipped."""
+    rcs = RcsParams().max_torque_N_m
+    lim = math.radians(20.0)
+    kp, kr = 500.0, 40.0
+    box = al.vane_box(lim)
+    m_y = kp * lim + 0.5 * rcs[1]  # the stop's moment plus half the RCS couple
+    res = al.allocate((0.0, m_y, 0.0), (kp, kr), box, rcs)
+    assert res.deflections_rad[0] == pytest.approx(lim, rel=1e-12)
+    assert res.rcs_torque_N_m[1] == pytest.approx(0.5 * rcs[1], rel=1e-9)
+    assert res.saturated == (False, False, False)
+    assert res.clipped == (False, True, False)
+    inside = al.allocate((0.0, 0.5 * kp * lim, 0.0), (kp, kr), box, rcs)
+    assert inside.clipped == (False, False, False)
+    # roll beyond the differential range: clipped on x
+    roll = al.allocate((4.0 * kr * lim + 1.0, 0.0, 0.0), (kp, kr), box, rcs)
+    assert roll.clipped == (True, False, False) and roll.saturated == (False, False, False)
+    handed = al.allocate((0.0, 0.5 * rcs[1], 0.0), (0.0, 0.0), box, rcs)
+    assert handed.deflections_rad == (0.0, 0.0, 0.0, 0.0)
+    assert handed.clipped == (False, False, False) and handed.saturated == (False,) * 3
+
+
 def test_coast_goes_to_rcs():
     """Without a jet (coast) the RCS takes the whole demand within its torque."""
     rcs = RcsParams().max_torque_N_m

@@ -83,7 +83,7 @@ def test_servo_period_matches_python():
 
 def test_allocation_matches_python():
     rng = np.random.default_rng(11)
-    n_sat = 0
+    n_sat = n_clip = 0
     for k in range(3000):
         lim, rate = math.radians(rng.uniform(5.0, 25.0)), math.radians(rng.uniform(20.0, 400.0))
         cur = tuple(float(v) for v in rng.uniform(-lim, lim, 4))
@@ -103,7 +103,9 @@ def test_allocation_matches_python():
         for f in dataclasses.fields(ref):
             assert _same(getattr(got, f.name), getattr(ref, f.name)), (k, f.name)
         n_sat += any(ref.saturated)
+        n_clip += any(ref.clipped) and not any(ref.saturated)
     assert 300 < n_sat < 2900  # both saturated and unsaturated cases were compared
+    assert n_clip > 30  # and vanes clipped with the RCS making up the rest
 
 
 def test_pwm_matches_python():

@@ -162,8 +162,9 @@ def _f3(v) -> tuple[float, float, float]:
 
 @_jit
 def _allocate(mx, my, mz, kp, kr, has_box, lim, rate, cur, dt, rcs_max, rcs_pitch_yaw, tol):
-    """Kernel of :func:`allocate_in_box`; returns a (16,) vector: deflections (4), RCS
-    torque (3), achieved (3), available (3), saturation flags (3, as 0 / 1)."""
+    """Kernel of :func:`allocate_in_box`; returns a (19,) vector: deflections (4), RCS
+    torque (3), achieved (3), available (3), saturation flags (3, as 0 / 1), clipping
+    flags (3, as 0 / 1)."""
     box = np.zeros((4, 2))
     if has_box:
         for i in range(4):
@@ -176,6 +177,7 @@ def _allocate(mx, my, mz, kp, kr, has_box, lim, rate, cur, dt, rcs_max, rcs_pitc
     ms = (my, mz)
     common = np.zeros(2)
     avail_c = np.zeros(2)
+    out = np.zeros(19)
     for j in range(2):
         a, b = j, j + 2
         lo, hi = 0.5 * (box[a, 0] + box[b, 0]), 0.5 * (box[a, 1] + box[b, 1])
@@ -183,6 +185,7 @@ def _allocate(mx, my, mz, kp, kr, has_box, lim, rate, cur, dt, rcs_max, rcs_pitc
         if kp > 0.0:
             common[j] = _clip(m / kp, lo, hi)
             avail_c[j] = kp * (hi if m >= 0 else lo)
+            out[17 + j] = 1.0 if common[j] != m / kp else 0.0
     r_lo = np.zeros(2)
     r_hi = np.zeros(2)
     for j in range(2):
@@ -194,12 +197,12 @@ def _allocate(mx, my, mz, kp, kr, has_box, lim, rate, cur, dt, rcs_max, rcs_pitc
     if kr > 0.0:
         lo, hi = r_lo[0] + r_lo[1], r_hi[0] + r_hi[1]
         total = _clip(mx / (2.0 * kr), lo, hi)
+        out[16] = 1.0 if total != mx / (2.0 * kr) else 0.0
         r0 = _clip(0.5 * total, r_lo[0], r_hi[0])
         r1 = _clip(total - r0, r_lo[1], r_hi[1])
         r0 = _clip(total - r1, r_lo[0], r_hi[0])
         avail_x = 2.0 * kr * (hi if mx >= 0 else lo)
     cy, cz = common[0], common[1]
-    out = np.zeros(16)
     out[0], out[1], out[2], out[3] = cy + r0, cz + r1, cy - r0, cz - r1
     r = 0.5 * (r0 + r1)
     vx, vy, vz = 4.0 * kr * r, kp * cy, kp * cz
@@ -251,6 +254,7 @@ def allocate_in_box(
         (o[7], o[8], o[9]),
         (o[10], o[11], o[12]),
         (o[13] > 0.5, o[14] > 0.5, o[15] > 0.5),
+        (o[16] > 0.5, o[17] > 0.5, o[18] > 0.5),
     )
 
 

@@ -19,7 +19,9 @@ pair (position stop, and the rate limit over one control period when the current
 deflections are given); roll from the differential mode within what the common modes
 left; what the vanes could not deliver goes to the RCS, clipped to its torque per axis
 (roll always, pitch and yaw when ``rcs_pitch_yaw``). Without vanes in a jet (coast,
-``vane_gains`` zero) everything goes to the RCS.
+``vane_gains`` zero) everything goes to the RCS. An axis whose vane command was clipped
+to the reachable box (stop or rate limit) is reported as clipped, even when the RCS made
+up the difference.
 """
 
 from __future__ import annotations
@@ -36,7 +38,9 @@ class AllocationResult:
     deflections_rad : the four vane commands; rcs_torque_N_m : RCS per axis;
     demanded_N_m, achieved_N_m : moment asked and delivered (first-order model);
     available_N_m : largest moment per axis in the demanded direction, given the stage
-        priorities and the limits; saturated : per axis, achieved short of demanded
+        priorities and the limits; saturated : per axis, achieved short of demanded;
+    clipped : per axis, the vanes' share of the demand was clipped to their reachable
+        box (the unconstrained deflection lay beyond the stop or the rate limit)
     """
 
     deflections_rad: tuple[float, float, float, float]
@@ -45,6 +49,7 @@ class AllocationResult:
     achieved_N_m: tuple[float, float, float]
     available_N_m: tuple[float, float, float]
     saturated: tuple[bool, bool, bool]
+    clipped: tuple[bool, bool, bool] = (False, False, False)
 
 
 def _clip(x: float, lo: float, hi: float) -> float:
@@ -88,15 +93,17 @@ def allocate(
     # pair (0, 2) pitch, pair (1, 3) yaw: common mode c = (d_a + d_b) / 2 ranges over
     # half the sum of the two boxes (never empty, even with rate limits)
     pairs = ((box[0], box[2], my), (box[1], box[3], mz))
-    common, avail_c = [], []
+    common, avail_c, clip_c = [], [], []
     for (a_lo, a_hi), (b_lo, b_hi), m in pairs:
         lo, hi = 0.5 * (a_lo + b_lo), 0.5 * (a_hi + b_hi)
         if kp > 0.0:
             common.append(_clip(m / kp, lo, hi))
             avail_c.append(kp * (hi if m >= 0 else lo))
+            clip_c.append(common[-1] != m / kp)
         else:
             common.append(0.0)
             avail_c.append(0.0)
+            clip_c.append(False)
     cy, cz = common
     avail_y, avail_z = avail_c
     # differential mode of each pair, r = (d_a - d_b) / 2, given its common mode
@@ -104,10 +111,12 @@ def allocate(
     for ((a_lo, a_hi), (b_lo, b_hi), _), c in zip(pairs, common, strict=True):
         r_rng.append((max(a_lo - c, c - b_hi, -1e300), min(a_hi - c, c - b_lo, 1e300)))
     r0 = r1 = avail_x = 0.0
+    clip_x = False
     if kr > 0.0:
         # roll = 2 k_r (r0 + r1): the total within the sum of the ranges, split evenly
         lo, hi = r_rng[0][0] + r_rng[1][0], r_rng[0][1] + r_rng[1][1]
         total = _clip(mx / (2.0 * kr), lo, hi)
+        clip_x = total != mx / (2.0 * kr)
         r0 = _clip(0.5 * total, *r_rng[0])
         r1 = _clip(total - r0, *r_rng[1])
         r0 = _clip(total - r1, *r_rng[0])
@@ -132,7 +141,8 @@ def allocate(
     sgn = [1.0 if m >= 0 else -1.0 for m in (mx, my, mz)]
     avail = (avail_x + sgn[0] * rcs_max_N_m[0], avail_y + sgn[1] * ry, avail_z + sgn[2] * rz)
     sat = tuple(abs(a - m) > tol * max(abs(m), 1.0) for a, m in zip(ach, (mx, my, mz), strict=True))
-    return AllocationResult(d, (tx, ty, tz), (mx, my, mz), ach, avail, sat)
+    clipped = (clip_x, clip_c[0], clip_c[1])
+    return AllocationResult(d, (tx, ty, tz), (mx, my, mz), ach, avail, sat, clipped)
 
 
 __all__ = ["AllocationResult", "allocate", "vane_box"]

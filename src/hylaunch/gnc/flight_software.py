@@ -115,6 +115,15 @@ class GncParams:
         pursued by a reference of bounded angular acceleration [rad/s^2], the roll
         reference turned over the ramp [s], so that the moment demanded stays within what
         the vanes of the new jet can give (ramp 0: no shaping)
+    vane_min_thrust_fraction : the vanes steer only while the burning stage's vacuum thrust
+        is at least this fraction of its peak [-]. Their force is the jet's dynamic
+        pressure times the vane area and lift slope, and at the nozzle exit
+        q_e = F_vac / (2 A_e (1 + 1 / (gamma M_e^2))) (from the exit state of
+        :func:`~hylaunch.vehicle.actuators.exit_state`), so the effectiveness falls in
+        proportion to the thrust at a tail-off or an ignition; below the fraction the
+        vanes are commanded to zero and the attitude is held by the RCS with the PD hold
+        without a jet (a quarter: the deflection for a given moment is then at most four
+        times the full-thrust one, instead of growing to the stop as the jet vanishes)
     coast_deadband_rad, coast_rate_band_rad_s : attitude dead band of the RCS-only hold in
         the long vacuum coasts [rad] (inside it only rates above the rate band [rad/s] are
         damped; none in the ullage burn, so that the restart starts on its attitude)
@@ -123,6 +132,9 @@ class GncParams:
         (or zero angle of attack without one), below it the steering blends linearly in q
         into PEG [Pa]
     cutoff_altitude_m : altitude of the horizontal cutoff of the last burn [m]
+    path_time_constant_s : stage 1 closed on the trajectory
+        (:class:`~hylaunch.gnc.guidance.PathTracking`): time constant of its flight-path
+        error [s]; 0: stage 1 flies its open-loop program
     rcs : micro-thrusters (their arms are set per configuration from the cg)
     rcs_station_m : station of the RCS module (aft of the nose) [m]; None: the top stage's
         forward end
@@ -147,11 +159,13 @@ class GncParams:
     ignition_hold_s: float = 0.2
     ignition_ramp_s: float = 1.0
     ignition_accel_limit_rad_s2: float = math.radians(5.0)
+    vane_min_thrust_fraction: float = 0.25
     coast_deadband_rad: float = math.radians(1.5)
     coast_rate_band_rad_s: float = math.radians(0.02)
     q_alpha_limit_Pa_rad: float = 150e3 * math.pi / 180.0
     q_blend_Pa: float = 1000.0
     cutoff_altitude_m: float = 150e3
+    path_time_constant_s: float = 0.0
     rcs: act.RcsParams = field(default_factory=act.RcsParams)
     rcs_station_m: float | None = None
     rcs_propellant_kg: float = 2.0
@@ -305,6 +319,8 @@ class FlightSoftware(GuidanceTick, AutopilotTick, TickLog):
         rate = self.p.coast_autopilot_rate_hz if spec.slow else self.p.autopilot_rate_hz
         self._period = 1.0 / rate
         self._rcs = self._rcs_for(spec.cfg, self._period)
+        motor = spec.cfg.motor
+        self._f_vac_peak = float(np.max(motor.thrust_vac_N)) if motor is not None else 0.0
         if self.nav_loop is None:
             navs = [TrueStateNavigation(rate_hz=rate)]
         else:

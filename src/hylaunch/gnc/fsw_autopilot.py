@@ -56,8 +56,10 @@ class AutopilotTick:
         jet_ok = False
         kp_v = kr_v = 0.0
         if vanes is not None:
+            # a dying (or building) jet: below the thrust fraction the vanes are held at
+            # zero and the axis is the RCS's (GncParams.vane_min_thrust_fraction)
             fv, md = cfg.thrust_mdot(t_motor, 0.0)
-            jet_ok = fv > 0.0 and md > 0.0
+            jet_ok = fv > 0.0 and md > 0.0 and fv >= p.vane_min_thrust_fraction * self._f_vac_peak
         mass = float(y[13])
         sched = None
         if jet_ok and fk.ENABLED:  # compiled flight point + design_gains

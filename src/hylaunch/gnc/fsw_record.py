@@ -33,12 +33,15 @@ class TickLog:
     )  # fmt: skip
 
     def _log_tick(self, t, cfg, sp, deltas, new_cmd, al, m_cmd, err, on, thr0, ull, fc, empty):
-        """Append the autopilot tick's row (:attr:`COLUMNS`, SI and radians) to ``log``."""
+        """Append the autopilot tick's row (:attr:`COLUMNS`, SI and radians) to ``log``;
+        ``sat_*`` flags an axis whose moment fell short of the demand or whose vane
+        command was clipped to its stop or rate limit (the RCS making up the rest)."""
         sol = self.peg_sol if sp.kind == "peg" else None
         self.log.append((
             t, cfg.stage or 0, sp.kind, *deltas[0], *new_cmd,
-            *(s[1] for s in self.servo), *al.saturated, *m_cmd, *al.achieved_N_m,
-            *al.available_N_m, *err, *on, self.rcs_used_kg, thr0,
+            *(s[1] for s in self.servo),
+            *(a or b for a, b in zip(al.saturated, al.clipped, strict=True)), *m_cmd,
+            *al.achieved_N_m, *al.available_N_m, *err, *on, self.rcs_used_kg, thr0,
             sol.tgo_s - (t - sol.t_ref_s) if sol else math.nan,
             sol.t_cutoff_s if sol else math.nan,
             (np.linalg.norm(sol.r_cut_I) - self.env.planet.a_m) if sol else math.nan,
