@@ -333,7 +333,9 @@ def navigation_summary(result, nav_cfg) -> dict[str, Any]:
     against the truth, ``nav_position_error_m``, ``nav_velocity_error_m_s``,
     ``nav_attitude_error_deg``, with the filter's 3-sigma norms
     (``nav_position_3sigma_m`` ...), the GPS fixes taken (``nav_gps_fixes``) and the time
-    of the last fix (``nav_last_gps_fix_s``). The true state has zero error: those are 0.
+    of the last fix (``nav_last_gps_fix_s``), and the effective sensor parameters in the
+    file's units (``nav_sensors``, per sensor: :mod:`hylaunch.gnc.navigation.sensor_keys`).
+    The true state has zero error: those are 0.
     """
     from hylaunch.gnc.navigation.loop import insertion_errors
 
@@ -351,6 +353,7 @@ def navigation_summary(result, nav_cfg) -> dict[str, Any]:
     out["nav_gps_fixes"] = len(gps_t)
     out["nav_last_gps_fix_s"] = float(gps_t[-1]) if len(gps_t) else None
     out["nav_rejected_updates"] = int(rec.get("rejected_updates", 0))
+    out["nav_sensors"] = rec.get("sensor_parameters")
     return out
 
 

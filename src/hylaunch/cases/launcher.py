@@ -27,6 +27,8 @@ name = "..."
               max_deflection_deg, max_rate_deg_s, jet_gamma, area_ratio, throttle
 [gnc.navigation]  mode = "true" | "ins", imu = "hg1700" | "crossbow" | "sbg",
               aids = ["gps"] | ["gps_cots"] | ["magnetometer", "radio_altimeter"], seed
+[gnc.navigation.imu | gps | magnetometer | radio_altimeter]  preset and sensor error
+              terms (hylaunch.gnc.navigation.file_schema)
 ```
 
 Without a ``[gnc]`` section (or with ``control = "ideal"``) the flight is the open-loop
@@ -53,6 +55,7 @@ from hylaunch.dynamics.environment import Environment
 from hylaunch.errors import ConfigError
 from hylaunch.gnc.attitude import IdealAttitudeLoop
 from hylaunch.gnc.guidance import LiftoffProgram, launch_azimuth
+from hylaunch.gnc.navigation.file_schema import NavigationFileConfig, overrides_of
 from hylaunch.io.config import Schema, read_toml, validate
 from hylaunch.mission import MissionPlan, UpperGuidance
 from hylaunch.vehicle.stage_config import (
@@ -180,24 +183,6 @@ class StageGncConfig(Schema):
     area_ratio: float = Field(10.0, gt=1.0, le=400.0)
     throttle: bool = False
     q_alpha_limit_kPa_deg: float | None = Field(None, gt=0.0, le=1000.0)
-
-
-class NavigationFileConfig(Schema):
-    """What the flight software navigates on (``[gnc.navigation]``,
-    :mod:`hylaunch.gnc.navigation.loop`): the true state, or the INS/EKF on an IMU preset
-    with its aids."""
-
-    mode: Literal["true", "ins"] = "true"
-    imu: Literal["hg1700", "crossbow", "sbg"] = "hg1700"
-    aids: list[Literal["gps", "gps_cots", "magnetometer", "radio_altimeter"]] = Field(
-        default_factory=lambda: ["gps"], max_length=3
-    )
-    seed: int = Field(0, ge=0, le=2**31 - 1)
-    alignment: Literal["pad", "transfer"] = "pad"
-    align_time_s: float = Field(600.0, ge=30.0, le=86400.0)
-    heading: Literal["survey", "gyrocompass"] = "survey"
-    heading_sigma_deg: float = Field(0.0573, gt=0.0, lt=11.5)
-    filter_states: Literal["biases", "scale", "full"] = "full"
 
 
 class GncFileConfig(Schema):
@@ -341,11 +326,15 @@ def build_gnc(g: GncFileConfig, n_stages: int, ground_alt_m: float = 0.0):
         raise ConfigError("gnc.navigation.mode", nv.mode, "'true' unless gnc.control = 'actuators'")
     if "gps" in nv.aids and "gps_cots" in nv.aids:
         raise ConfigError("gnc.navigation.aids", nv.aids, "one GPS receiver: 'gps' or 'gps_cots'")
-    nav = NavigationConfig(nv.mode, nv.imu, tuple(dict.fromkeys(nv.aids)), nv.seed,
+    nav = NavigationConfig(nv.mode, nv.imu.preset, tuple(dict.fromkeys(nv.aids)), nv.seed,
                            ground_alt_m=ground_alt_m, alignment=nv.alignment,
                            align_time_s=nv.align_time_s, heading=nv.heading,
                            heading_sigma_rad=math.radians(nv.heading_sigma_deg),
-                           filter_states=nv.filter_states)  # fmt: skip
+                           filter_states=nv.filter_states,
+                           imu_overrides=overrides_of(nv.imu),
+                           gps_overrides=overrides_of(nv.gps),
+                           magnetometer_overrides=overrides_of(nv.magnetometer),
+                           radio_altimeter_overrides=overrides_of(nv.radio_altimeter))  # fmt: skip
     stages = []
     for i, s in enumerate(g.stage or [StageGncConfig()] * n_stages):
         vanes = None

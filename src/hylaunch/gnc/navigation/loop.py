@@ -46,6 +46,7 @@ from typing import Any
 import numpy as np
 
 from hylaunch.errors import InputError
+from hylaunch.gnc.navigation import sensor_keys as sk
 from hylaunch.gnc.navigation._rot import attitude_error_I
 from hylaunch.gnc.navigation.aids import (
     GpsReceiver,
@@ -59,6 +60,7 @@ from hylaunch.gnc.navigation.ekf import FilterSpec
 from hylaunch.gnc.navigation.imu_presets import imu_preset
 from hylaunch.gnc.navigation.interface import InertialNavigation, transfer_aligned_navigation
 from hylaunch.gnc.navigation.pad import align_on_pad
+from hylaunch.gnc.navigation.sensor_keys import SECTIONS, check_overrides
 from hylaunch.gnc.navigation.sensors import Imu
 
 #: launcher-file names of the IMU presets (``[gnc.navigation] imu``)
@@ -90,6 +92,10 @@ class NavigationConfig:
         (:class:`~hylaunch.gnc.navigation.ekf.FilterSpec`)
     ground_alt_m : height of the flat ground under the radio altimeter [m]
     magnetic_date : epoch of the IGRF field (ISO date)
+    imu_overrides, gps_overrides, magnetometer_overrides, radio_altimeter_overrides :
+        sensor error terms set by hand, ``((key, value), ...)`` in the keys' file units
+        (:mod:`~hylaunch.gnc.navigation.sensor_keys`); the others keep the preset's or the
+        default's value
     """
 
     mode: str = "true"
@@ -110,6 +116,10 @@ class NavigationConfig:
     heading: str = "survey"
     heading_sigma_rad: float = 1.0e-3
     filter_states: str = "full"
+    imu_overrides: tuple[tuple[str, float], ...] = ()
+    gps_overrides: tuple[tuple[str, float], ...] = ()
+    magnetometer_overrides: tuple[tuple[str, float], ...] = ()
+    radio_altimeter_overrides: tuple[tuple[str, float], ...] = ()
 
     def __post_init__(self) -> None:
         if self.mode not in ("true", "ins"):
@@ -132,6 +142,43 @@ class NavigationConfig:
         FilterSpec(0.0, 0.0, 0.0, 0.0, imu_states=self.filter_states)  # the name checked
         if self.mode == "ins" and self.alignment == "pad":
             self.pad_spec()  # the alignment's keys checked
+        for section in SECTIONS:
+            given = getattr(self, f"{section}_overrides")
+            object.__setattr__(self, f"{section}_overrides", check_overrides(section, given))
+        if self.mode == "ins":
+            self.sensor_specs()  # every spec built once: their own checks run
+
+    def sensor_specs(self) -> dict[str, Any]:
+        """The SI specs of this config's sensors, every override applied: ``imu``
+        (:class:`~hylaunch.gnc.navigation.sensors.ImuSpec`), ``gps`` (with the export
+        rule of the chosen receiver), ``magnetometer``, ``radio_altimeter``."""
+        imu = sk.imu_spec(imu_preset(IMU_NAMES[self.imu], self.imu_rate_hz), self.imu_overrides)
+        cocom = "or" if "gps_cots" in self.aids else "none"
+        gps = GpsSpec(rate_hz=self.gps_rate_hz, latency_s=0.05, cocom=cocom)
+        rs = RadioAltimeterSpec(ground_alt_m=self.ground_alt_m)
+        return {
+            "imu": imu,
+            "gps": sk.gps_spec(gps, self.gps_overrides),
+            "magnetometer": sk.magnetometer_spec(MagnetometerSpec(), self.magnetometer_overrides),
+            "radio_altimeter": sk.radio_altimeter_spec(rs, self.radio_altimeter_overrides),
+        }
+
+    def sensor_parameters(self) -> dict[str, dict[str, float]]:
+        """The effective sensor parameters in the file's units, per section (only the
+        sensors this config flies: the IMU and its aids), plus the filter's magnetometer
+        sigma ``filter_sigma_nT`` under ``magnetometer``."""
+        specs = self.sensor_specs()
+        out = {"imu": sk.parameters("imu", specs["imu"])}
+        if "gps" in self.aids or "gps_cots" in self.aids:
+            out["gps"] = sk.parameters("gps", specs["gps"])
+        if "magnetometer" in self.aids:
+            m = sk.parameters("magnetometer", specs["magnetometer"])
+            sig = sk.magnetometer_filter_sigma(specs["magnetometer"],
+                                               bool(self.magnetometer_overrides))  # fmt: skip
+            out["magnetometer"] = {**m, "filter_sigma_nT": sig * 1e9}
+        if "radio_altimeter" in self.aids:
+            out["radio_altimeter"] = sk.parameters("radio_altimeter", specs["radio_altimeter"])
+        return out
 
     def pad_spec(self):
         """The :class:`~hylaunch.gnc.navigation.pad.PadAlignmentSpec` of this config."""
@@ -163,25 +210,26 @@ class NavigationLoop:
         self.cfg = cfg
         self.env = env
         s = cfg.seed
-        self.spec = imu_preset(IMU_NAMES[cfg.imu], cfg.imu_rate_hz)
+        specs = cfg.sensor_specs()
+        self.spec = specs["imu"]
         self.imu = Imu(self.spec, env.gravity, seed=s)
         self.aids: list = []
         self.field = None
+        overridden = bool(cfg.magnetometer_overrides)
+        self.mag_sigma_T = sk.magnetometer_filter_sigma(specs["magnetometer"], overridden)
         use = []
         if "gps" in cfg.aids or "gps_cots" in cfg.aids:
-            cocom = "or" if "gps_cots" in cfg.aids else "none"
-            gs = GpsSpec(rate_hz=cfg.gps_rate_hz, latency_s=0.05, cocom=cocom)
-            self.aids.append(GpsReceiver(gs, env.planet, s + 1))
+            self.aids.append(GpsReceiver(specs["gps"], env.planet, s + 1))
             use.append("gps")
         if "magnetometer" in cfg.aids:
             from hylaunch.earth.magnetic import MagneticField
 
             self.field = MagneticField(cfg.magnetic_date)
-            self.aids.append(Magnetometer(MagnetometerSpec(), self.field, env.planet, s + 2))
+            ms = specs["magnetometer"]
+            self.aids.append(Magnetometer(ms, self.field, env.planet, s + 2))
             use.append("mag")
         if "radio_altimeter" in cfg.aids:
-            rs = RadioAltimeterSpec(ground_alt_m=cfg.ground_alt_m)
-            self.aids.append(RadioAltimeter(rs, env.planet, s + 3))
+            self.aids.append(RadioAltimeter(specs["radio_altimeter"], env.planet, s + 3))
             use.append("radalt")
         self.use = tuple(use)
         self.nav = None  # InertialNavigation, aligned at the first tick
@@ -266,7 +314,8 @@ class NavigationLoop:
         return {"errors": cols, "sensors": sensors, "label": self.cfg.label,
                 "imu": self.spec.name, "aids": list(self.cfg.aids),
                 "gps_fixes": len(self._gps_raw) // 7, "rejected_updates": n_rej,
-                "alignment": self.alignment_summary()}  # fmt: skip
+                "alignment": self.alignment_summary(),
+                "sensor_parameters": self.cfg.sensor_parameters()}  # fmt: skip
 
     def alignment_summary(self) -> dict[str, Any]:
         """The attitude error at lift-off, NED [mrad] (tilt north and east axes, heading)
@@ -321,14 +370,15 @@ class _InsComponent:
                 sigma_r_m=c.align_sigma_r_m, sigma_v_m_s=c.align_sigma_v_m_s,
                 sigma_att_rad=c.align_sigma_att_rad, t0_s=float(t), use=lp.use,
                 magnetic_field=lp.field, ground_alt_m=c.ground_alt_m,
-                imu_states=c.filter_states,
+                imu_states=c.filter_states, mag_sigma_T=lp.mag_sigma_T,
             )  # fmt: skip
         elif lp.nav is None:
             fs = FilterSpec.from_imu(lp.spec, cov_every=10, imu_states=c.filter_states)
             ekf, lp.alignment = align_on_pad(lp.imu, lp.spec, fs, x, float(t), c.pad_spec(),
                                              lp.env.gravity, lp.env.planet, c.seed + 4)  # fmt: skip
             lp.nav = InertialNavigation(ekf, lp.env.planet, self.rate_hz, magnetic_field=lp.field,
-                                        ground_alt_m=c.ground_alt_m, use=lp.use)  # fmt: skip
+                                        ground_alt_m=c.ground_alt_m, use=lp.use,
+                                        mag_sigma_T=lp.mag_sigma_T)  # fmt: skip
             lp.nav._last["imu"] = lp.alignment["last_imu_t_s"]
         out = lp.nav.update(t, x, commands)
         lp._record(t, x, out["nav"], commands)
