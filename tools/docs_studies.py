@@ -287,7 +287,7 @@ def optimize_ideal() -> dict[str, str]:
             "`.</small>", "` (second row: `--heat-flux-max '800 W/m^2'`).</small>")}  # fmt: skip
 
 
-MICROGRAVITY = ("-m", "hylaunch.studies.microgravity_opt", f"{EX}/seed_suborbital.toml",
+MICROGRAVITY = ("microgravity", f"{EX}/seed_suborbital.toml",
                 "--payloads", "100,200,300,400,500")  # fmt: skip
 
 
@@ -300,8 +300,8 @@ def microgravity_opt() -> dict[str, str]:
     from docs_common import ROOT
 
     with tempfile.TemporaryDirectory() as tmp:
-        subprocess.run([sys.executable, *MICROGRAVITY, "--out", tmp], cwd=ROOT, check=True,
-                       capture_output=True, text=True)  # fmt: skip
+        subprocess.run([sys.executable, "-m", "hylaunch", *MICROGRAVITY, "--out", tmp],
+                       cwd=ROOT, check=True, capture_output=True, text=True)  # fmt: skip
         with open(Path(tmp) / "microgravity_vs_payload.csv", newline="") as f:
             points = list(csv.DictReader(f))
     rows = [[f"{float(p['payload_kg']):.0f}", f"{float(p['microgravity_s']):.1f}",
@@ -316,7 +316,7 @@ def microgravity_opt() -> dict[str, str]:
              f"{g(s['suborbital_apogee_km'])} km.\n\n")  # fmt: skip
     shown = " ".join(f"'{a}'" if " " in a else a for a in MICROGRAVITY)
     return {
-        "microgravity_opt.md": text + f"<small>Produced by `python {shown} --out DIR` "
+        "microgravity_opt.md": text + f"<small>Produced by `hylaunch {shown} --out DIR` "
         f"and `hylaunch fly {EX}/seed_suborbital.toml --out DIR --json`.</small>\n"
     }
 

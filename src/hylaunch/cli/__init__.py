@@ -82,6 +82,9 @@ def _register() -> None:
 
     size_cli.register(app)
     trade_cli.register(app)
+    from hylaunch.cli import studies as studies_cli
+
+    studies_cli.register(app)
     app._hylaunch_registered = True
 
 

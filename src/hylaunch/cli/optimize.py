@@ -21,6 +21,7 @@ from hylaunch.cli.options import (
     hidden_alias,
     parse_heat_flux,
     parse_load_factor,
+    parse_meshes,
     parse_q_alpha,
     pick,
     quantity_option,
@@ -28,17 +29,6 @@ from hylaunch.cli.options import (
 )
 from hylaunch.errors import InputError
 from hylaunch.units import G0, parse_quantity
-
-
-def _meshes(text: str) -> tuple[int, ...]:
-    try:
-        m = tuple(int(v) for v in text.split(","))
-    except ValueError:
-        m = ()
-    if not m or any(not 4 <= v <= 200 for v in m):
-        raise InputError(f"--mesh {text!r}: need comma-separated interval counts in 4 .. 200")
-    return m
-
 
 #: default intervals per burn phase: the hot-staged shipped launcher reaches IPOPT's
 #: iteration limit on 8 and converges on 12 (``test_seed_launcher_optimum_on_target_orbit``)
@@ -178,7 +168,7 @@ def optimize(
         raise InputError(f"--objective {objective!r}: need payload or final-mass")
     if hessian not in ("exact", "lbfgs"):
         raise InputError(f"--hessian {hessian!r}: need exact or lbfgs")
-    meshes = _meshes(mesh)
+    meshes = parse_meshes(mesh)
     limits = _limits(
         q_alpha_max, q_max, axial_max, heat_max, q_alpha_old, q_max_old, axial_old, heat_old
     )

@@ -165,6 +165,18 @@ def parse_isp(text: str, *, key: str, lo: float, hi: float) -> float:
     return _in_range(value * factor, text, key, ("s", 1.0), lo, hi)
 
 
+def parse_meshes(text: str, key: str = "--mesh") -> tuple[int, ...]:
+    """Interval counts per burn phase of the collocation, coarse to fine, from ``"8,24"``;
+    each in [4, 200]."""
+    try:
+        m = tuple(int(v) for v in str(text).split(","))
+    except ValueError:
+        m = ()
+    if not m or any(not 4 <= v <= 200 for v in m):
+        raise InputError(f"{key} {text!r}: need comma-separated interval counts in 4 .. 200")
+    return m
+
+
 AMBIENT_WORDS = "'vacuum', 'sea-level' (1 atm)"
 
 

@@ -11,13 +11,13 @@ the altitude above 100 km along it (the criteria of
 sequence, each from the previous optimum (continuation in the payload mass); the first
 from the file's 6-DOF flight.
 
-Run: ``python -m hylaunch.studies.microgravity_opt examples/seed_suborbital.toml
---payloads 100,200,300,400,500 --out out/microgravity``.
+Command: ``hylaunch microgravity examples/seed_suborbital.toml --payloads
+100,200,300,400,500 --out out/microgravity`` (writes microgravity_vs_payload.csv and
+microgravity_vs_payload.png, :func:`write_outputs`).
 """
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 import numpy as np
@@ -79,7 +79,7 @@ def microgravity_curve(
     order = list(range(k0, len(pay))) + list(range(k0 - 1, -1, -1))
     out: dict[int, dict] = {}
     prev = {}
-    for k in order:
+    for i, k in enumerate(order, start=1):
         opt = AscentOptions(
             objective="microgravity",
             suborbital=True,
@@ -87,7 +87,7 @@ def microgravity_curve(
             payload_delta_kg=pay[k] - m0,
         )
         seed = prev.get(k - 1 if k > k0 else k + 1)
-        say(f"payload {pay[k]:.1f} kg ...")
+        say(f"[{i}/{len(order)}] payload {pay[k]:.1f} kg ...")
         res = optimise_ascent(
             case,
             flight,
@@ -146,38 +146,19 @@ def plot_curve(recs: list[dict], path: str | Path, title: str = "") -> Path:
     return Path(path)
 
 
-def main(argv=None) -> None:
-    """Command-line entry (module docstring)."""
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("file")
-    ap.add_argument("--payloads", default="100,200,300,400,500", help="payloads [kg]")
-    ap.add_argument("--out", default="out/microgravity")
-    ap.add_argument("--mesh", default="8", help="intervals per burn, coarse to fine")
-    a = ap.parse_args(argv)
-    out = Path(a.out)
+#: columns of microgravity_vs_payload.csv, in order
+CSV_COLUMNS = ("payload_kg", "microgravity_s", "apogee_km", "kick_deg", "converged", "iterations")
+
+
+def write_outputs(recs: list[dict], out, title: str = "", plots: bool = True) -> dict:
+    """microgravity_vs_payload.csv (:data:`CSV_COLUMNS`) and (``plots``)
+    microgravity_vs_payload.png in the directory ``out`` (created). Returns {name: path}."""
+    out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    recs = microgravity_curve(
-        a.file,
-        [float(v) for v in a.payloads.split(",")],
-        tuple(int(v) for v in a.mesh.split(",")),
-        log=print,
-    )
-    keys = ("payload_kg", "microgravity_s", "apogee_km", "kick_deg", "converged", "iterations")
-    lines = [",".join(keys)] + [",".join(str(r[k]) for k in keys) for r in recs]
-    (out / "microgravity_vs_payload.csv").write_text("\n".join(lines) + "\n")
-    plot_curve(recs, out / "microgravity_vs_payload.png", Path(a.file).stem)
-    for r in recs:
-        if r.get("file_6dof_microgravity_s") is not None:
-            print(
-                f"the file's 6-DOF flight at {r['file_payload_kg']:.1f} kg: "
-                f"{r['file_6dof_microgravity_s']:.1f} s of microgravity"
-            )
-        print(
-            f"{r['payload_kg']:8.1f} kg  {r['microgravity_s']:7.1f} s  apogee "
-            f"{r['apogee_km']:7.1f} km  kick {r['kick_deg']:.3f} deg  "
-            f"{'ok' if r['converged'] else 'NOT converged'}"
-        )
-
-
-if __name__ == "__main__":
-    main()
+    lines = [",".join(CSV_COLUMNS)] + [",".join(str(r[k]) for k in CSV_COLUMNS) for r in recs]
+    csv = out / "microgravity_vs_payload.csv"
+    csv.write_text("\n".join(lines) + "\n")
+    files = {"csv": csv}
+    if plots:
+        files["plot"] = plot_curve(recs, out / "microgravity_vs_payload.png", title)
+    return files

@@ -13,13 +13,12 @@ started from the nominal optimum):
   (F_L(t) = L F(L t), same propellant and, to first order, the same Isp: the chamber
   pressure's effect on c* and the nozzle's on C_F are neglected; ASSUMPTION).
 
-Run: ``python -m hylaunch.studies.sensitivity examples/seed_launcher.toml --out
-out/sensitivity`` (writes sensitivity.csv and sensitivity.png).
+Command: ``hylaunch sensitivity examples/seed_launcher.toml --out out/sensitivity``
+(writes sensitivity.csv and sensitivity.png, :func:`write_outputs`).
 """
 
 from __future__ import annotations
 
-import argparse
 from dataclasses import replace
 from pathlib import Path
 
@@ -133,8 +132,8 @@ def sensitivities(
             )
     for lv in throttle:
         runs.append(("throttle", "hybrid throttle level [-]", lv, _throttle(hybrids, lv, stage_of)))
-    for name, label, val, mod in runs:
-        say(f"{name} = {val:.4g} ...")
+    for i, (name, label, val, mod) in enumerate(runs, start=1):
+        say(f"[{i}/{len(runs)}] {name} = {val:.4g} ...")
         res = optimise_ascent(case, flight, opt, meshes=meshes, log=say, guesses=seed, modify=mod)
         recs.append(
             {
@@ -148,7 +147,7 @@ def sensitivities(
             }
         )
         say(f"  payload {res.payload_kg:.3f} kg ({'ok' if res.success else 'NOT converged'})")
-    for k in range(1, n + 1):
+    for k in range(1, n + 1) if inert_rel else ():
         m_i, m_p = inert[k]
         recs.append(
             {
@@ -204,40 +203,36 @@ def plot(recs: list[dict], path, key: str = "margin_kg") -> Path:
     return Path(path)
 
 
-def main(argv=None) -> None:
-    """Command-line entry (module docstring)."""
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("file")
-    ap.add_argument("--out", default="out/sensitivity")
-    ap.add_argument("--mesh", default="8")
-    ap.add_argument("--objective", default="final_mass", choices=("final_mass", "payload"))
-    a = ap.parse_args(argv)
-    out = Path(a.out)
-    out.mkdir(parents=True, exist_ok=True)
-    recs = sensitivities(
-        a.file, meshes=tuple(int(v) for v in a.mesh.split(",")), log=print, objective=a.objective
-    )
-    keys = (
-        "variant",
-        "parameter",
-        "value",
-        "payload_kg",
-        "final_mass_kg",
-        "margin_kg",
-        "converged",
-    )
-    lines = [",".join(keys)] + [
-        ",".join(f'"{r[k]}"' if k == "parameter" else str(r[k]) for k in keys) for r in recs
+#: columns of sensitivity.csv, in order
+CSV_COLUMNS = (
+    "variant",
+    "parameter",
+    "value",
+    "payload_kg",
+    "final_mass_kg",
+    "margin_kg",
+    "converged",
+)
+
+
+def write_csv(recs: list[dict], path) -> Path:
+    """The records of :func:`sensitivities` as CSV (:data:`CSV_COLUMNS`; the parameter
+    label quoted)."""
+    lines = [",".join(CSV_COLUMNS)] + [
+        ",".join(f'"{r[k]}"' if k == "parameter" else str(r[k]) for k in CSV_COLUMNS) for r in recs
     ]
-    (out / "sensitivity.csv").write_text("\n".join(lines) + "\n")
-    plot(recs, out / "sensitivity.png", "payload_kg" if a.objective == "payload" else "margin_kg")
-    for r in recs:
-        print(
-            f"{r['variant']:14s} {r['value']:9.4f}  payload {r['payload_kg']:8.3f} kg, "
-            f"final mass {r['final_mass_kg']:8.3f} kg, margin {r['margin_kg']:7.3f} kg"
-            f"{'' if r['converged'] else '  NOT converged'}"
-        )
+    Path(path).write_text("\n".join(lines) + "\n")
+    return Path(path)
 
 
-if __name__ == "__main__":
-    main()
+def write_outputs(recs: list[dict], out, objective: str = "final_mass", plots: bool = True):
+    """sensitivity.csv and (``plots``) sensitivity.png in the directory ``out`` (created):
+    the plot shows the optimal payload for the payload objective, else the propellant
+    margin. Returns {name: path}."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    files = {"csv": write_csv(recs, out / "sensitivity.csv")}
+    if plots:
+        key = "payload_kg" if objective == "payload" else "margin_kg"
+        files["plot"] = plot(recs, out / "sensitivity.png", key)
+    return files
