@@ -11,8 +11,9 @@ import re
 import subprocess
 import sys
 from collections.abc import Callable
+from pathlib import Path
 
-from docs_common import ROOT, table
+from docs_common import EX, ROOT, command_line, fly, g, run, table
 
 # ----------------------------------------------------------------------------- robustness
 
@@ -218,6 +219,353 @@ def aero_checks() -> dict[str, str]:
     return {"aero_checks.md": text}
 
 
+# ----------------------------------------------------------------------------- sizing
+
+SIZED = "examples/sized"
+#: the commands that wrote the shipped sizing results (``hylaunch size`` with its 6-DOF
+#: checks takes minutes; the trade, hours)
+SIZE_400 = ("size", f"{EX}/missions/size_400km.toml", "--out", f"{SIZED}/400km")
+SIZE_350 = ("size", f"{EX}/missions/size_350km.toml", "--losses",
+            f"{SIZED}/400km/summary.toml", "--no-fly")  # fmt: skip
+
+
+def _shape(data) -> object:
+    """The key structure of a parsed TOML document (tables, arrays of tables, keys)."""
+    if isinstance(data, dict):
+        return {k: _shape(v) for k, v in data.items()}
+    if isinstance(data, list) and data and isinstance(data[0], dict):
+        return [_shape(data[0])]
+    return type(data).__name__ if isinstance(data, bool | str) else "value"
+
+
+def _check_format(shipped: Path, fresh: Path) -> None:
+    """Fail unless the shipped sizing output has the structure the command writes now
+    (the ``flight_6dof`` table exists only with the 6-DOF checks)."""
+    import csv
+    import tomllib
+
+    a = _shape(tomllib.loads((shipped / "summary.toml").read_text()))
+    b = _shape(tomllib.loads((fresh / "summary.toml").read_text()))
+    a.pop("flight_6dof", None)
+    b.pop("flight_6dof", None)
+    if a != b:
+        raise RuntimeError(f"{shipped}/summary.toml is not in the current output format of "
+                           "hylaunch size; rerun the command that wrote it")  # fmt: skip
+    for name in ("iterations.csv",):
+        with open(shipped / name, newline="") as f1, open(fresh / name, newline="") as f2:
+            if next(csv.reader(f1)) != next(csv.reader(f2)):
+                raise RuntimeError(f"{shipped}/{name}: columns differ from the current output")
+
+
+def _stage_table(summary: dict) -> str:
+    st = summary["stage"]
+    head = [""] + [f"stage {k + 1} ({s['kind']}, {s['propellants']})" for k, s in enumerate(st)]
+
+    def row(label, f):
+        return [label, *(f(s) for s in st)]
+
+    rows = [
+        row("propellant (design) [kg]", lambda s: f"{s['propellant_kg']:.1f}"),
+        row("burn time [s]", lambda s: f"{s['burn_time_s']:.1f}"),
+        row("chamber pressure [bar]", lambda s: f"{s['pc_bar']:.1f}"),
+        row("expansion ratio", lambda s: f"{s['expansion_ratio']:.1f}"),
+        row("O/F", lambda s: f"{s['of']:.2f}" if "of" in s else "-"),
+        row("loaded / expelled / dry [kg]",
+            lambda s: f"{s['loaded_kg']:.1f} / {s['expelled_kg']:.1f} / {s['dry_kg']:.1f}"),
+        row("inert fraction", lambda s: f"{100 * s['inert_fraction']:.1f} %"),
+        row("delivered vacuum Isp [s]", lambda s: f"{s['isp_vac_s']:.1f}"),
+        row("mean vacuum thrust [kN]", lambda s: g(s["thrust_vac_N"] / 1e3, 3)),
+        row("ports or segments", lambda s: str(s["ports_or_segments"])),
+    ]  # fmt: skip
+    return table(head, rows)
+
+
+def _result_text(s: dict) -> str:
+    r, loss = s["result"], s["losses"]
+    reason = f"; {r['reason']}" if r["reason"] else ""
+    text = (f"**Lift-off mass {r['liftoff_kg']:.0f} kg** (lift-off thrust-to-weight "
+            f"{r['liftoff_thrust_to_weight']:.2f}) for {g(s['mission']['payload_kg'])} kg in a "
+            f"{g(s['mission']['altitude_km'])} km circular orbit at "
+            f"{g(s['mission']['inclination_deg'])} deg (payload ratio "
+            f"{100 * s['mission']['payload_kg'] / r['liftoff_kg']:.2f} %); "
+            f"{'converged' if r['converged'] else 'not converged'} after {r['iterations']} "
+            f"outer iterations, {'feasible' if r['feasible'] else 'not feasible'} in the model "
+            f"(model margin {r['model_margin_m_s']:+.0f} m/s against the "
+            f"{g(s['mission']['reserve_m_s'])} m/s reserve{reason}"
+            f"). Ascent losses ({loss['calibrated_on']}): g sin(gamma) "
+            + " / ".join(f"{v:.2f}" for v in loss["gravity_m_s2"])
+            + f" m/s^2, L_0 {loss['other_m_s']:.0f} m/s, p_a,eff "
+            f"{loss['stage1_p_amb_eff_Pa'] / 1e3:.1f} kPa.")  # fmt: skip
+    f = s.get("flight_6dof")
+    if f:
+        viol = f"; violations: {f['violations']}" if f["violations"] else ""
+        text += (f" The last of its {f['checks']} 6-DOF checks ({f['tuning_flights']} tuning "
+                 f"flights, control `{f['control']}`): "
+                 f"{'mission achieved' if f['mission_achieved'] else 'mission not achieved'}, "
+                 f"{f['perigee_km']:.1f} x {f['apogee_km']:.1f} km, margin "
+                 f"{f['margin_m_s']:+.0f} m/s{viol}.")  # fmt: skip
+    return text + "\n"
+
+
+def sizing_results() -> dict[str, str]:
+    """The shipped sizing results (examples/sized/400km, the output of ``hylaunch size`` with
+    its 6-DOF checks: minutes of flights), after checking they are in the command's current
+    output format against a fresh, cheap run (the 350 km sizing without the 6-DOF checks,
+    rerun here and quoted as it comes out); both designs flown again by ``hylaunch fly``."""
+    import tempfile
+    import tomllib
+
+    from docs_pages import _launcher_rows
+
+    with tempfile.TemporaryDirectory() as tmp:
+        run(*SIZE_350, "--out", tmp, "--json", ok=(0, 4))
+        _check_format(ROOT / SIZED / "400km", Path(tmp))
+        s350 = tomllib.loads((Path(tmp) / "summary.toml").read_text())
+    s400 = tomllib.loads((ROOT / SIZED / "400km" / "summary.toml").read_text())
+    shipped = (
+        "<small>Read from `examples/sized/400km/summary.toml`, written by "
+        f"`hylaunch {' '.join(SIZE_400)}` (its wall time, in the file: "
+        f"{s400['result']['wall_s']:.0f} s); the file's format is checked against the "
+        "command's current output by tools/docs_numbers.py (sizing_results).</small>\n"
+    )
+    out = {"sizing_400km.md": _stage_table(s400) + "\n" + _result_text(s400) + "\n" + shipped}
+    fly400, args400 = fly(f"{SIZED}/400km/sized_launcher.toml")
+    out["sizing_400km_flight.md"] = (table(["400 km design as flown", ""], _launcher_rows(fly400))
+                                     + command_line(*args400))  # fmt: skip
+    out["sizing_350km.md"] = (_stage_table(s350) + "\n" + _result_text(s350) + "\n"
+                              + command_line(*SIZE_350, "--out", "DIR"))  # fmt: skip
+    fly350, args350 = fly(f"{SIZED}/350km/sized_launcher.toml")
+    out["sizing_350km_flight.md"] = table(
+        ["shipped 350 km design as flown", ""], _launcher_rows(fly350)
+    ) + command_line(*args350)
+    return out
+
+
+def sizing_trade() -> dict[str, str]:
+    """The propellant trade of the 400 km mission (examples/sized/trade400/trade.csv, written
+    by ``hylaunch trade``: hours of sizings), after checking its columns are those the
+    command writes now."""
+    import csv
+
+    from hylaunch.studies.sizing.trade import COLUMNS
+
+    path = ROOT / SIZED / "trade400" / "trade.csv"
+    with open(path, newline="") as fh:
+        reader = csv.DictReader(fh)
+        if tuple(reader.fieldnames or ()) != COLUMNS:
+            raise RuntimeError(f"{path}: columns {reader.fieldnames} are not the current "
+                               f"output of hylaunch trade {COLUMNS}")  # fmt: skip
+        rows = list(reader)
+    ok = [r for r in rows if r["feasible"] == "True"]
+    bad = [r for r in rows if r["feasible"] != "True"]
+
+    def pair(r):
+        return f"{r['oxidizer']} / {r['fuel']}"
+
+    text = table(
+        ["rank", "oxidizer / fuel", "lift-off [kg]", "propellant [kg]", "cost per launch [USD]",
+         "vacuum Isp s1 / s2 / s3 [s]", "storage"],
+        [[r["rank"], pair(r), f"{float(r['liftoff_kg']):.0f}", f"{float(r['propellant_kg']):.0f}",
+          f"{float(r['cost_usd']):,.0f}", r["isp_vac_s"], r["storage"]] for r in ok])  # fmt: skip
+    text += "\n" + table(
+        ["no feasible design found", "last built lift-off [kg]", "reason"],
+        [[pair(r), "-" if r["liftoff_kg"] in ("", "nan") else f"{float(r['liftoff_kg']):.0f}",
+          r["reason"]] for r in sorted(bad, key=pair)])  # fmt: skip
+
+    def upper_isp(rs):
+        v = [float(x) for r in rs for x in r["isp_vac_s"].split(" / ")[1:] if x not in ("", "nan")]
+        return f"{min(v):.0f}-{max(v):.0f} s" if v else "-"
+
+    n2o = [r for r in rows if r["oxidizer"] == "n2o"]
+    lox = [r for r in ok if r["oxidizer"] == "lox"]
+    lightest = ok[0] if ok else None
+    reading = (
+        f"{len(ok)} of {len(rows)} pairs sized to a feasible design. N2O pairs: last "
+        f"built lift-off {min(float(r['liftoff_kg']) for r in n2o) / 1e3:.1f}-"
+        f"{max(float(r['liftoff_kg']) for r in n2o) / 1e3:.1f} t, upper-stage Isp "
+        f"{upper_isp(n2o)} against {upper_isp(lox)} for the feasible LOX pairs."
+    )
+    if lightest is not None:
+        cheap = min(ok, key=lambda r: float(r["cost_usd"]))
+        reading += (f" Lightest: {pair(lightest)}, {float(lightest['liftoff_kg']) / 1e3:.1f} t "
+                    f"(upper-stage Isp {upper_isp([lightest])}) at "
+                    f"{float(lightest['cost_usd']):,.0f} USD of propellant per launch; cheapest: "
+                    f"{pair(cheap)}, {float(cheap['cost_usd']):,.0f} USD.")  # fmt: skip
+    text += "\n" + reading + "\n\n"
+    text += ("<small>Read from `examples/sized/trade400/trade.csv`, written by `hylaunch trade "
+             "examples/missions/size_400km.toml --losses examples/sized/400km/summary.toml "
+             "--pairs ...` (three groups of pairs, the tables merged); its columns are checked "
+             "against the command's current output by tools/docs_numbers.py "
+             "(sizing_trade).</small>\n")  # fmt: skip
+    return {"sizing_trade.md": text}
+
+
+#: the 3-DOF optimum of the sized vehicle (``hylaunch optimize``, minutes of IPOPT)
+OPT_SIZED = ("optimize", f"{SIZED}/400km/sized_launcher.toml", "--no-fly")
+
+
+def sizing_optimum() -> dict[str, str]:
+    """The optimal ascent (3-DOF collocation) of the sized 400 km vehicle, against the tuned
+    program's 6-DOF flight (``hylaunch optimize FILE --no-fly --json``)."""
+    import json
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        r = json.loads(run(*OPT_SIZED, "--out", tmp, "--json", ok=(0, 4)))
+    s, _ = fly(f"{SIZED}/400km/sized_launcher.toml")
+    flown = s.get("insertion_mass_kg")
+    text = (
+        f"`hylaunch optimize` (direct collocation, IPOPT, the ascent constraints): "
+        f"{'converged' if r['converged'] else 'not converged (' + str(r['status']) + ')'} "
+        f"in {r['iterations']} iterations, {r['final_mass_kg']:.2f} kg in the orbit with "
+        f"{r['margin_kg']:.2f} kg of stage-3 propellant left"
+    )
+    if flown is not None:
+        text += (
+            f"; the tuned program flown in 6-DOF puts {flown:.2f} kg there, "
+            f"{r['final_mass_kg'] - flown:+.2f} kg from the optimum"
+        )
+    text += ".\n\n" + command_line(*OPT_SIZED, "--out", "DIR", "--json")
+    return {"sizing_optimum.md": text}
+
+
+# ----------------------------------------------------------------------------- navigation
+
+
+def _nav_script(*args: str) -> str:
+    """``python benchmarks/bench_navigation.py ARGS`` as a text block with its command; the
+    CPU times it prints beside the results are left out (timings are the ``--bench``
+    group's)."""
+    from docs_studies import _script
+
+    text = _script("bench_navigation.py", *args).rstrip()
+    text = re.sub(r" \([0-9.]+ s CPU per [0-9]+ s alignment\)", "", text)
+    shown = " ".join(["python", "benchmarks/bench_navigation.py", *args])
+    return f"```text\n$ {shown}\n{text}\n```\n"
+
+
+def nav_ins_numbers() -> dict[str, str]:
+    """The strapdown INS against closed forms: second-order convergence on the circular and
+    the forced circle, the Schuler period and amplitude (``bench_navigation.py --numbers``,
+    the computations of tests/test_nav_ins.py)."""
+    return {"nav_ins_numbers.md": _nav_script("--numbers")}
+
+
+def nav_alignment() -> dict[str, str]:
+    """The pad alignment's level error against its length, 12 seeded units per preset, with
+    the filter's 1-sigma and the closed forms (``bench_navigation.py --alignment``)."""
+    return {"nav_alignment.md": _nav_script("--alignment")}
+
+
+def nav_inloop() -> dict[str, str]:
+    """40 s of the Table-1 stage-1 burn flown by the flight software on the HG1700 INS/EKF
+    with a space GPS (the segment of
+    tests/test_nav_inloop.py::test_hg1700_gps_segment_in_the_loop_inside_3_sigma): the
+    largest per-axis error over the filter's 3-sigma and the errors at 40 s, beside the
+    bounds the test asserts."""
+    import numpy as np
+
+    sys.path.insert(0, str(ROOT / "tests"))
+    import test_nav_inloop as tn
+
+    case = tn._case({"mode": "ins", "imu": "hg1700", "aids": ["gps"], "seed": 1})
+    fsw, _ = tn._segment(case, 40.0)
+    e = fsw.navigation_record()["errors"]
+    rows = []
+    bounds = {"position": ("m", "0.05 to 3 m"), "velocity": ("m_s", "0.001 to 0.3 m/s"),
+              "attitude": ("deg", "0.001 to 0.3 deg")}  # fmt: skip
+    for q, (u, bound) in bounds.items():
+        ratio = max(float(np.max(np.abs(e[f"{q}_error_{ax}_{u}"]) / e[f"{q}_3sigma_{ax}_{u}"]))
+                    for ax in "xyz")  # fmt: skip
+        final = float(e[f"{q}_error_{u}"][-1])
+        rows.append([q, f"{ratio:.2f}", "1", f"{final:.3g} {u.replace('_', '/')}", bound])
+    text = table(["navigation error", "largest per-axis error / 3 sigma", "test bound",
+                  "norm at 40 s", "test bound"], rows)  # fmt: skip
+    text += ("<small>Produced by tools/docs_numbers.py (nav_inloop): the segment of "
+             "tests/test_nav_inloop.py (HG1700, space GPS, seed 1, pad-aligned, 42 states)"
+             ".</small>\n")  # fmt: skip
+    return {"nav_inloop.md": text}
+
+
+def _nav_table_module():
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    import nav_table
+
+    return nav_table
+
+
+def _drop_last_column(markdown: str) -> str:
+    """A Markdown table without its last column (the flights' CPU time: a timing)."""
+    out = []
+    for line in markdown.splitlines():
+        if line.startswith("|"):
+            cells = line.strip().strip("|").split("|")
+            line = "|" + "|".join(cells[:-1]) + "|"
+        out.append(line)
+    return "\n".join(out) + "\n"
+
+
+_NAV_FLIGHTS: dict[tuple, dict] = {}
+
+
+def _nav_fly(file: str, imu: str | None, aids: tuple[str, ...] | None, transfer=None) -> dict:
+    """One flight of benchmarks/nav_table.py (seed 1), flown once per process."""
+    key = (file, imu, aids, transfer)
+    if key not in _NAV_FLIGHTS:
+        nt = _nav_table_module()
+        print(f"  flying {file} with {imu or 'the true state'} {aids or ''}", file=sys.stderr,
+              flush=True)  # fmt: skip
+        _NAV_FLIGHTS[key] = nt.fly(file, imu, None if aids is None else list(aids), 1,
+                                   transfer)  # fmt: skip
+    return _NAV_FLIGHTS[key]
+
+
+def nav_table() -> dict[str, str]:
+    """Both actuator launcher files flown on the true state and on every IMU preset with
+    every aid set (pad alignment, surveyed heading, 42 states; seed 1), one flight at a time
+    (``benchmarks/nav_table.py``: 20 flights, tens of minutes)."""
+    nt = _nav_table_module()
+    rows = []
+    for f in nt.FILES:
+        rows.append(_nav_fly(f, None, None))
+        rows += [_nav_fly(f, i, tuple(nt.AIDS[k])) for i in nt.IMUS for k in nt.AIDS]
+    text = _drop_last_column(nt.markdown(rows))
+    text += ("\n<small>Produced by tools/docs_numbers.py (nav_table): the flights of "
+             "`python benchmarks/nav_table.py --seed 1` (its table has the flights' CPU time "
+             "too).</small>\n")  # fmt: skip
+    return {"nav_table.md": text}
+
+
+def nav_transfer() -> dict[str, str]:
+    """The Table-1 file on the MEMS presets with the space GPS and the lift-off attitude
+    given to 1 urad (a transfer alignment), against the true-state flight: what remains
+    without the pad levelling's tilt (``nav_table.py --transfer-att-rad 1e-6``)."""
+    nt = _nav_table_module()
+    f = nt.FILES[0]
+    rows = [_nav_fly(f, None, None)]
+    rows += [_nav_fly(f, i, ("gps",), 1e-6) for i in ("crossbow", "sbg")]
+    text = _drop_last_column(nt.markdown(rows))
+    text += ("\n<small>Produced by tools/docs_numbers.py (nav_transfer): the flights of "
+             "`python benchmarks/nav_table.py --files examples/seed_launcher.toml --imus "
+             "crossbow sbg --aids gps --transfer-att-rad 1e-6`.</small>\n")  # fmt: skip
+    return {"nav_transfer.md": text}
+
+
+def bench_navigation() -> dict[str, str]:
+    """CPU time of the navigation components per simulated second, timed."""
+    from docs_studies import _bench
+
+    return {"bench_navigation.md": _bench("bench_navigation.py")}
+
+
+def bench_nav_loop() -> dict[str, str]:
+    """CPU time of a Table-1 flight with the navigation in the loop, timed."""
+    from docs_studies import _bench
+
+    return {"bench_nav_loop.md": _bench("bench_nav_loop.py", "--configs", "hg1700:gps",
+                                        "hg1700:gps:biases")}  # fmt: skip
+
+
 # ----------------------------------------------------------------------------- registries
 
 RESULTS_FAST: dict[str, Callable[[], dict[str, str]]] = {
@@ -229,6 +577,27 @@ RESULTS: dict[str, Callable[[], dict[str, str]]] = {
     "thermo_of_range": thermo_of_range,
     "thermo_findings": thermo_findings,
     "aero_checks": aero_checks,
+    "sizing_results": sizing_results,
+    "sizing_trade": sizing_trade,
+    "sizing_optimum": sizing_optimum,
+    "nav_ins_numbers": nav_ins_numbers,
+    "nav_alignment": nav_alignment,
+    "nav_inloop": nav_inloop,
+    "nav_table": nav_table,
+    "nav_transfer": nav_transfer,
 }
 
-RESULTS_BENCH: dict[str, Callable[[], dict[str, str]]] = {}
+
+def bench_sizing() -> dict[str, str]:
+    """One sizing of the 400 km mission without the 6-DOF checks, timed."""
+    from docs_studies import _bench
+
+    return {"bench_sizing.md": _bench("bench_sizing.py")}
+
+
+#: timings (``--bench``): written on the machine that runs them, never compared
+RESULTS_BENCH: dict[str, Callable[[], dict[str, str]]] = {
+    "bench_sizing": bench_sizing,
+    "bench_navigation": bench_navigation,
+    "bench_nav_loop": bench_nav_loop,
+}

@@ -9,11 +9,12 @@ from __future__ import annotations
 
 import csv
 import json
+import sys
 import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
-from docs_common import EX, command_line, fly, g, run, table
+from docs_common import EX, ROOT, command_line, fly, g, run, table
 from docs_results import RESULTS_BENCH
 
 
@@ -370,6 +371,124 @@ def body_frame() -> dict[str, str]:
             "tests/test_dynamics_body_frame.py.</small>\n"}  # fmt: skip
 
 
+# ----------------------------------------------------------------------------- Monte Carlo
+
+
+def mc_dropped_bodies() -> dict[str, str]:
+    """The bodies the Table-1 flight drops and where they come down (``dropped_bodies`` of
+    ``hylaunch fly examples/seed_launcher.toml --json``), with the distance and bearing of
+    each impact from the pad on the WGS-84 ellipsoid (geographiclib)."""
+    import tomllib
+
+    from geographiclib.geodesic import Geodesic
+
+    file = f"{EX}/seed_launcher.toml"
+    site = tomllib.loads((ROOT / file).read_text())["site"]
+    lat0, lon0 = site["latitude_deg"], site["longitude_deg"]
+    s, args = fly(file)
+    rows = []
+    for b in s.get("dropped_bodies") or []:
+        alt = s.get(f"{b['event']}_alt_m")
+        where = "" if alt is None else f" ({alt / 1e3:.1f} km)"
+        if b["impact_lat_deg"] is None:
+            impact = ["does not come down", "-", "-"]
+        else:
+            geo = Geodesic.WGS84.Inverse(lat0, lon0, b["impact_lat_deg"], b["impact_lon_deg"])
+            impact = [f"{b['impact_time_s']:.1f}",
+                      f"{b['impact_lat_deg']:.4f}, {b['impact_lon_deg']:.4f}",
+                      f"{geo['s12'] / 1e3:.0f} km, {geo['azi1'] % 360:.0f} deg"]  # fmt: skip
+        rows.append([b["body"], f"{b['mass_kg']:.1f}", f"{b['ballistic_coefficient_kg_m2']:.1f}",
+                     f"{b['release_time_s']:.1f}{where}", *impact])  # fmt: skip
+    header = ["body", "mass [kg]", "beta [kg/m^2]", "released [s]", "impact [s]",
+              "impact lat, lon [deg]", "from the pad (distance, azimuth)"]  # fmt: skip
+    return {"mc_dropped_bodies.md": table(header, rows) + command_line(*args)}
+
+
+def mc_impact_check() -> dict[str, str]:
+    """The vacuum fall over a non-rotating sphere against the range equation and Kepler's
+    time of flight, as tests/test_impact.py::test_vacuum_range_equation_on_a_sphere computes
+    it, beside the bounds it asserts."""
+    import math
+
+    import numpy as np
+
+    sys.path.insert(0, str(ROOT / "tests"))
+    import test_impact as ti
+
+    env = ti.make_environment(ti.sphere(ti.R), "point-mass", "vacuum")
+    h0, v0, g0 = 100e3, 3000.0, math.radians(30.0)
+    r0 = ti.R + h0
+    arc = ti.propagate_ballistic(0.0, np.array([r0, 0.0, 0.0]),
+                                 v0 * np.array([math.sin(g0), math.cos(g0), 0.0]),
+                                 ti.BallisticBody("b", 100.0, 1.0), env)  # fmt: skip
+    psi, tof = ti._kepler_range(r0, v0, g0, ti.R)
+    psi_sim = math.atan2(arc.impact_r_I[1], arc.impact_r_I[0])
+    rows = [
+        ["range on the sphere", f"{psi * ti.R / 1e3:.1f} km",
+         f"{abs(psi_sim - psi) * ti.R:.1e} m", "1 m"],
+        ["time of flight", f"{tof:.2f} s", f"{abs(arc.impact_time_s - tof):.1e} s", "1e-3 s"],
+    ]  # fmt: skip
+    text = table(["from 100 km at 3 km/s and 30 deg", "closed form", "simulated - closed form",
+                  "test bound"], rows)  # fmt: skip
+    text += (
+        "<small>Produced by tools/docs_numbers.py (mc_impact_check): the case of "
+        "tests/test_impact.py::test_vacuum_range_equation_on_a_sphere.</small>\n"
+    )
+    return {"mc_impact_check.md": text}
+
+
+def mc_rocketpy() -> dict[str, str]:
+    """hylaunch's campaign and RocketPy's MonteCarlo on the same rocket and dispersions (the
+    files and the statistics of tests/test_mc_rocketpy.py, N = 150 each; hylaunch on one
+    worker: its table does not depend on the number of workers)."""
+    import math
+    import tempfile
+
+    import pyarrow.parquet as pq
+
+    from hylaunch.studies.montecarlo.runner import run_campaign
+
+    sys.path.insert(0, str(ROOT / "tests"))
+    import test_mc_rocketpy as tm
+
+    n = 150
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        flight, disp = tm.comparison_files(folder)
+        res = run_campaign(flight, disp, n, folder / "hylaunch_mc", seed=1, workers=1,
+                           progress=False)  # fmt: skip
+        ours = pq.read_table(res.table_path).to_pandas()["apogee_agl_m"].to_numpy()
+        theirs = tm.rocketpy_monte_carlo(flight, n, folder)
+    m1, m2, s1, s2 = ours.mean(), theirs.mean(), ours.std(ddof=1), theirs.std(ddof=1)
+    se_mean = math.sqrt(s1**2 / n + s2**2 / n)
+    se_std = math.sqrt(s1**2 / (2 * n) + s2**2 / (2 * n))
+    rows = [
+        ["mean", f"{m1:.1f}", f"{m2:.1f}", f"{m1 - m2:+.1f}", f"{se_mean:.1f}",
+         f"{4.5 * se_mean:.1f}"],
+        ["standard deviation", f"{s1:.1f}", f"{s2:.1f}", f"{s1 - s2:+.1f}", f"{se_std:.1f}",
+         f"{4.5 * se_std:.1f}"],
+    ]  # fmt: skip
+    text = table([f"apogee above the pad, N = {n} each [m]", "hylaunch", "RocketPy",
+                  "difference", "standard error of the difference", "test bound (4.5 se)"],
+                 rows)  # fmt: skip
+    text += (
+        "<small>Produced by tools/docs_numbers.py (mc_rocketpy): the campaigns of "
+        "tests/test_mc_rocketpy.py.</small>\n"
+    )
+    return {"mc_rocketpy.md": text}
+
+
+#: the Monte Carlo benchmark as the docs run it: one local worker, no launcher campaign
+BENCH_MC = ("--skip-launcher", "--n-sr", "1000", "--workers", "1")
+
+
+def bench_mc() -> dict[str, str]:
+    """Monte Carlo throughput (``benchmarks/bench_mc.py``), timed."""
+    from docs_studies import _bench
+
+    return {"bench_mc.md": _bench("bench_mc.py", *BENCH_MC)}
+
+
 STUDIES: dict[str, Callable[[], dict[str, str]]] = {
     "rocketpy_comparison": rocketpy_comparison,
     "mass_complete": mass_complete,
@@ -379,6 +498,9 @@ STUDIES: dict[str, Callable[[], dict[str, str]]] = {
     "optimize_ideal": optimize_ideal,
     "microgravity_opt": microgravity_opt,
     "body_frame": body_frame,
+    "mc_dropped_bodies": mc_dropped_bodies,
+    "mc_impact_check": mc_impact_check,
+    "mc_rocketpy": mc_rocketpy,
 }
 
 # ----------------------------------------------------------------------------- timings
@@ -403,5 +525,6 @@ def bench_along_track() -> dict[str, str]:
 BENCH: dict[str, Callable[[], dict[str, str]]] = {
     "bench_vs_rocketpy": bench_vs_rocketpy,
     "bench_along_track": bench_along_track,
+    "bench_mc": bench_mc,
     **RESULTS_BENCH,
 }
