@@ -9,7 +9,7 @@ from dataclasses import replace
 from typing import Literal
 
 import numpy as np
-from pydantic import Field
+from pydantic import Field, model_validator
 
 from hylaunch.dynamics.environment import Environment, make_environment
 from hylaunch.dynamics.simulate import SimOptions
@@ -17,20 +17,70 @@ from hylaunch.dynamics.state import initial_state
 from hylaunch.earth.atmosphere import SpaceWeather
 from hylaunch.earth.constants import PLANETS, PlanetConstants
 from hylaunch.earth.wind import ConstantWind, WindProfile
-from hylaunch.errors import ConfigError
+from hylaunch.errors import NO_VALUE, ConfigError
 from hylaunch.io.config import IsoDateTime, Schema, unknown_name_error
+
+#: the profile direction key of every flight-file kind, and what it means
+WIND_FROM_KEY = "profile_from_deg"
+WIND_FROM_MEANING = (
+    "the meteorological direction the wind blows FROM, clockwise from north [deg] "
+    "(a wind from the west is 270; the air moves towards this + 180)"
+)
 
 
 class WindConfig(Schema):
-    """Constant wind (NED components of the air velocity: where the air moves) or a profile
-    of speed and direction (azimuth the air moves towards) vs altitude."""
+    """``[environment.wind]`` of every flight-file kind: a constant wind or a profile.
+
+    Constant: ``north_m_s``, ``east_m_s``, ``down_m_s``, the NED components of the air
+    velocity (where the air moves; a wind from the west has ``east_m_s > 0``, as the u, v
+    components of a wind report). Profile: ``profile_alt_m`` (altitude above the ellipsoid,
+    increasing), ``profile_speed_m_s`` and ``profile_from_deg``, the meteorological
+    direction the wind blows FROM, clockwise from north (WMO-No. 8, ch. 5), as a wind
+    report reads; linear in the north and east components between the altitudes.
+    """
 
     north_m_s: float = 0.0
     east_m_s: float = 0.0
     down_m_s: float = 0.0
     profile_alt_m: list[float] | None = None
     profile_speed_m_s: list[float] | None = None
-    profile_direction_deg: list[float] | None = None
+    profile_from_deg: list[float] | None = None
+
+    @model_validator(mode="before")
+    @classmethod
+    def _old_direction_key(cls, data):
+        if isinstance(data, dict) and "profile_direction_deg" in data:
+            raise ConfigError(
+                "environment.wind.profile_direction_deg",
+                NO_VALUE,
+                f"not a key; give {WIND_FROM_KEY}, {WIND_FROM_MEANING}",
+            )
+        return data
+
+    @model_validator(mode="after")
+    def _profile_complete(self) -> WindConfig:
+        parts = (self.profile_alt_m, self.profile_speed_m_s, self.profile_from_deg)
+        given = [p is not None for p in parts]
+        if any(given) and not all(given):
+            raise ValueError(
+                f"a wind profile needs profile_alt_m, profile_speed_m_s and {WIND_FROM_KEY}"
+            )
+        if all(given) and (self.north_m_s or self.east_m_s or self.down_m_s):
+            raise ValueError("give either north_m_s/east_m_s/down_m_s or a profile, not both")
+        return self
+
+
+def build_wind(w: WindConfig) -> ConstantWind | WindProfile:
+    """The wind model of ``[environment.wind]``; a profile's meteorological "from"
+    directions become the azimuths the air moves towards (+ 180 deg), the convention of
+    :class:`hylaunch.earth.wind.WindProfile`."""
+    if w.profile_alt_m is not None:
+        return WindProfile(
+            tuple(w.profile_alt_m),
+            tuple(w.profile_speed_m_s),
+            tuple((d + 180.0) % 360.0 for d in w.profile_from_deg),
+        )
+    return ConstantWind(w.north_m_s, w.east_m_s, w.down_m_s)
 
 
 class SpaceWeatherConfig(Schema):
@@ -109,19 +159,7 @@ def build_planet(cfg: EnvironmentConfig) -> PlanetConstants:
 
 def build_environment(cfg: EnvironmentConfig, site_deg: tuple[float, float]) -> Environment:
     """Environment (planet, gravity, atmosphere, wind) from its config section."""
-    w = cfg.wind
-    if w.profile_alt_m is not None:
-        if w.profile_speed_m_s is None or w.profile_direction_deg is None:
-            raise ConfigError(
-                "environment.wind.profile_speed_m_s",
-                None,
-                "profile_alt_m needs profile_speed_m_s and profile_direction_deg",
-            )
-        wind = WindProfile(
-            tuple(w.profile_alt_m), tuple(w.profile_speed_m_s), tuple(w.profile_direction_deg)
-        )
-    else:
-        wind = ConstantWind(w.north_m_s, w.east_m_s, w.down_m_s)
+    wind = build_wind(cfg.wind)
     sw = cfg.space_weather
     return make_environment(
         build_planet(cfg),

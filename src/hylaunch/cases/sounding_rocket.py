@@ -30,6 +30,7 @@ from hylaunch.aero.barrowman import (
     TrapezoidalFins,
 )
 from hylaunch.aero.table import RangeLog, TabulatedAero
+from hylaunch.cases.common import WindConfig, build_wind
 from hylaunch.cases.rocket_builders import (
     _DragOnly,
     build_drag_pair,
@@ -236,30 +237,6 @@ class AeroConfig(Schema):
         return self
 
 
-class WindConfig(Schema):
-    """Constant wind (components of the air velocity, the direction the air moves) or a
-    profile of speed and the direction the wind blows FROM (meteorological) vs altitude
-    above the ellipsoid."""
-
-    north_m_s: float = 0.0
-    east_m_s: float = 0.0
-    profile_alt_m: list[float] | None = None
-    profile_speed_m_s: list[float] | None = None
-    profile_from_deg: list[float] | None = None
-
-    @model_validator(mode="after")
-    def _profile_complete(self) -> WindConfig:
-        parts = (self.profile_alt_m, self.profile_speed_m_s, self.profile_from_deg)
-        given = [p is not None for p in parts]
-        if any(given) and not all(given):
-            raise ValueError(
-                "a wind profile needs profile_alt_m, profile_speed_m_s and profile_from_deg"
-            )
-        if all(given) and (self.north_m_s or self.east_m_s):
-            raise ValueError("give either north_m_s/east_m_s or a profile, not both")
-        return self
-
-
 ROUND_GRAVITY = ("point-mass", "j2", "j2-j4")
 FLAT_GRAVITY = ("constant", "somigliana")
 
@@ -446,20 +423,10 @@ def build_case(cfg: SoundingRocketConfig, base: Path, source: str = "") -> Sound
     from hylaunch.dynamics.eom import Rail
     from hylaunch.dynamics.simulate import SimOptions
     from hylaunch.dynamics.state import initial_state
-    from hylaunch.earth.wind import ConstantWind, WindProfile
 
     model = build_model(cfg, base, source)
     la, env_c, sim = cfg.launch, cfg.environment, cfg.simulation
-    w = env_c.wind
-    if w.profile_alt_m is not None:
-        wind = WindProfile(
-            tuple(w.profile_alt_m),
-            tuple(w.profile_speed_m_s),
-            tuple((d + 180.0) % 360.0 for d in w.profile_from_deg),
-        )
-    else:
-        wind = ConstantWind(w.north_m_s, w.east_m_s, 0.0)
-    env = build_environment(env_c, la, wind)
+    env = build_environment(env_c, la, build_wind(env_c.wind))
     x0 = initial_state(
         math.radians(la.latitude_deg),
         math.radians(la.longitude_deg),

@@ -74,19 +74,20 @@ class WindDraw:
         return north, east
 
 
-def set_wind(flight: dict, kind: str, altitude_m, components: np.ndarray) -> None:
-    """Replace the flight file's wind by the drawn profile (north, east components at each
-    altitude): ``profile_from_deg`` (where the wind blows from) in a sounding-rocket file,
-    ``profile_direction_deg`` (where the air moves) in the others."""
+def set_wind(flight: dict, altitude_m, components: np.ndarray) -> None:
+    """Replace the flight file's wind (constant components or profile) by the drawn profile
+    (north, east components at each altitude), written in the wind keys of every flight-file
+    kind: ``profile_speed_m_s`` and ``profile_from_deg``, the meteorological direction the
+    wind blows FROM (:class:`hylaunch.cases.common.WindConfig`)."""
     m = len(altitude_m)
     north, east = components[:m], components[m:]
-    towards = [math.degrees(math.atan2(e, n)) % 360.0 for n, e in zip(north, east, strict=True)]
+    # the air moves towards atan2(east, north); it blows from the opposite azimuth
+    from_deg = [
+        (math.degrees(math.atan2(e, n)) + 180.0) % 360.0 for n, e in zip(north, east, strict=True)
+    ]
     wind = flight.setdefault("environment", {}).setdefault("wind", {})
-    for key in ("north_m_s", "east_m_s", "profile_from_deg", "profile_direction_deg"):
+    for key in ("north_m_s", "east_m_s", "down_m_s", "profile_from_deg"):
         wind.pop(key, None)
     wind["profile_alt_m"] = [float(h) for h in altitude_m]
     wind["profile_speed_m_s"] = [math.hypot(n, e) for n, e in zip(north, east, strict=True)]
-    if kind == "sounding_rocket":
-        wind["profile_from_deg"] = [(d + 180.0) % 360.0 for d in towards]
-    else:
-        wind["profile_direction_deg"] = towards
+    wind["profile_from_deg"] = from_deg
