@@ -5,7 +5,13 @@ flight file (``mass.dry_mass_kg``, ``stage[1].name``, ``aero.cd_mach[*][1]`` for
 a table), or into a file the flight file references, written ``REF:KEY`` where ``REF`` is
 the flight-file key that names the file (``stage[0].motor_file:chamber.cstar_efficiency``).
 A thrust-curve file (``.eng`` or ``.csv``) has two keys, ``thrust_scale`` and ``time_scale``
-(nominal 1): every thrust and every time of the curve is multiplied by them.
+(nominal 1): every thrust and every time of the curve is multiplied by them. The sensor keys
+of a launcher's ``[gnc.navigation]`` (``gnc.navigation.imu.gyro_bias_instability_deg_h``,
+:mod:`hylaunch.gnc.navigation.sensor_keys`) can be dispersed whether or not the flight file
+writes them: an absent one has the preset's (or the aid's default) value as its nominal.
+With ``[navigation] seed = "per_run"`` each run's sensors also draw their own random errors
+(the flight file's ``gnc.navigation.seed`` replaced by a per-run integer, column
+``in.gnc.navigation.seed``).
 
 ```toml
 seed = 2026                        # campaign seed (the CLI's --seed overrides it)
@@ -150,6 +156,16 @@ class OutcomeConfig(Schema):
     inclination_tolerance_deg: float = Field(0.5, gt=0.0, le=180.0)
 
 
+class NavigationDispersionConfig(Schema):
+    """``[navigation]``: the random errors of the sensors (launcher files navigating on the
+    INS, ``gnc.navigation.mode = "ins"``). ``seed = "file"``: every run's sensors draw
+    from the flight file's ``gnc.navigation.seed`` (the same turn-on errors and noise, scaled
+    by any dispersed sigma); ``"per_run"``: each run draws its own seed (an independent
+    unit per run)."""
+
+    seed: Literal["file", "per_run"] = "file"
+
+
 class DispersionFile(Schema):
     """Top level of a dispersion file."""
 
@@ -159,6 +175,7 @@ class DispersionFile(Schema):
     correlated: list[CorrelatedConfig] = Field(default_factory=list)
     wind: WindProfileConfig | None = None
     outcome: OutcomeConfig = OutcomeConfig()
+    navigation: NavigationDispersionConfig = NavigationDispersionConfig()
 
 
 # --- key paths -------------------------------------------------------------------------------
@@ -277,15 +294,19 @@ class Campaign:
     outcome: OutcomeConfig
     digest: str  # SHA-256 of the inputs (flight, references, dispersions, seed)
     wind: WindDraw | None = None
+    nav_seed_per_run: bool = False
 
     @property
     def columns(self) -> tuple[str, ...]:
         """Names of the drawn-input columns (``in.KEY``; a wind profile's components at
-        each altitude as ``in.wind.north_m_s[k]``, ``in.wind.east_m_s[k]``)."""
+        each altitude as ``in.wind.north_m_s[k]``, ``in.wind.east_m_s[k]``; the per-run
+        navigation seed as ``in.gnc.navigation.seed``)."""
         cols = tuple(f"in.{d.key}" for d in self.dispersed)
         if self.wind is not None:
             m = len(self.wind.altitude_m)
             cols += tuple(f"in.wind.{c}_m_s[{k}]" for c in ("north", "east") for k in range(m))
+        if self.nav_seed_per_run:
+            cols += (f"in.{NAV_SEED_KEY}",)
         return cols
 
 
@@ -293,8 +314,10 @@ def load_campaign(flight_path: str | Path, dispersion_path: str | Path, seed: in
     """Read and validate a flight file and its dispersion file into a :class:`Campaign`.
 
     Every dispersed key must name a numeric value present in the flight file (or in the file
-    it references); a wrong key is a :class:`ConfigError` naming it and the closest valid key.
-    The flight file itself is validated by the caller (its kind's ``validate_*``).
+    it references), or a sensor key of the launcher's ``[gnc.navigation]``
+    (:func:`_navigation_nominal` writes its nominal into the campaign's copy); a wrong key
+    is a :class:`ConfigError` naming it and the closest valid key. The flight file itself
+    is validated by the caller (its kind's ``validate_*``).
     """
     from hylaunch.cases.flight_file import file_kind
 
@@ -304,6 +327,8 @@ def load_campaign(flight_path: str | Path, dispersion_path: str | Path, seed: in
     flight = read_toml(flight_path)
     kind = file_kind(flight, flight_path)
     flight_keys = numeric_keys(flight)
+    if kind == "launcher":
+        flight_keys += [k for k in navigation_sensor_keys() if k not in flight_keys]
     refs: dict[str, dict] = {}
     out: list[Dispersed] = []
     for k, d in enumerate(cfg.dispersion):
@@ -327,6 +352,8 @@ def load_campaign(flight_path: str | Path, dispersion_path: str | Path, seed: in
             if ref_key not in refs:
                 refs[ref_key] = _read_reference(flight_path, c[i], where, d.key, src)
         parts = parse_key(inner)
+        if ref_key is None and kind == "launcher" and parts and parts[:2] == NAV_PREFIX:
+            _navigation_nominal(flight, parts, where, d.key, src)
         if ref_key is None:
             data, valid, what = flight, flight_keys, flight_path.name
         else:
@@ -353,14 +380,70 @@ def load_campaign(flight_path: str | Path, dispersion_path: str | Path, seed: in
                 "be dispersed with it", source=src,
             )  # fmt: skip
         wind = WindDraw.of(cfg.wind)
-    if not out and wind is None:
+    per_run = cfg.navigation.seed == "per_run"
+    if per_run and (kind != "launcher" or _nav_mode(flight) != "ins"):
+        raise ConfigError("navigation.seed", "per_run", "needs a launcher file navigating on "
+                          "the INS (gnc.navigation.mode = 'ins')", source=src)  # fmt: skip
+    if not out and wind is None and not per_run:
         raise ConfigError("dispersion", NO_VALUE, "needs at least one [[dispersion]] or a [wind]",
                           source=src)  # fmt: skip
     if seed is None:
         seed = 0 if cfg.seed is None else cfg.seed
     digest = _digest(flight, refs, cfg, seed)
     return Campaign(str(flight_path), kind, flight, refs, tuple(out), groups, int(seed),
-                    cfg.outcome, digest, wind)  # fmt: skip
+                    cfg.outcome, digest, wind, per_run)  # fmt: skip
+
+
+#: key path of the launcher's navigation table, and of its seed
+NAV_PREFIX = ("gnc", "navigation")
+NAV_SEED_KEY = "gnc.navigation.seed"
+#: largest navigation seed (the flight file's range)
+NAV_SEED_MAX = 2**31 - 1
+
+
+def navigation_sensor_keys() -> list[str]:
+    """Every sensor key of ``[gnc.navigation]`` as a dispersion key path."""
+    from hylaunch.gnc.navigation.sensor_keys import SECTIONS
+
+    return [f"gnc.navigation.{s}.{k.name}" for s, keys in SECTIONS.items() for k in keys]
+
+
+def _nav_mode(flight: dict) -> str:
+    nav = flight.get("gnc", {}).get("navigation", {})
+    return nav.get("mode", "true") if isinstance(nav, dict) else "true"
+
+
+def _navigation_nominal(flight: dict, parts: tuple, where: str, key: str, src: str) -> None:
+    """Write the nominal of a sensor key of ``[gnc.navigation]`` into ``flight`` when the
+    file leaves it out: the value the flight would fly (the preset's for the IMU, the
+    receiver's default for an aid), in the key's file unit; ``imu = "name"`` becomes the
+    table ``{preset = "name"}``. A sensor key of a flight that navigates on the true state
+    is an error (the dispersion would change nothing)."""
+    from hylaunch.gnc.navigation.loop import IMU_NAMES, NavigationConfig
+    from hylaunch.gnc.navigation.sensor_keys import SECTIONS, parameters
+
+    if len(parts) != 4 or parts[2] not in SECTIONS or not isinstance(parts[3], str):
+        return  # not a sensor key: the usual lookup reports it
+    section, name = parts[2], parts[3]
+    if name not in {k.name for k in SECTIONS[section]}:
+        return
+    if _nav_mode(flight) != "ins":
+        raise ConfigError(where, key, "the flight file navigates on the true state: a sensor "
+                          "key needs gnc.navigation.mode = 'ins'", source=src)  # fmt: skip
+    nav = flight["gnc"]["navigation"]
+    table = nav.get(section)
+    if section == "imu" and not isinstance(table, dict):
+        table = {"preset": "hg1700" if table is None else table}
+    table = {} if table is None else table
+    if not isinstance(table, dict):
+        return  # a malformed table: the flight's own validation reports it
+    nav[section] = table
+    if name in table:
+        return
+    preset = table.get("preset", "hg1700") if section == "imu" else "hg1700"
+    if preset not in IMU_NAMES:
+        return  # the flight's own validation reports the preset
+    table[name] = parameters(section, NavigationConfig("ins", preset).sensor_specs()[section])[name]
 
 
 def _string_keys(data: Any, prefix: str = "") -> list[str]:
@@ -476,11 +559,13 @@ def draw(campaign: Campaign, run: int) -> np.ndarray:
         ii = list(idx)
         z[ii] = np.array(chol) @ z[ii]
     x = np.array([marginal(d, float(zj)) for d, zj in zip(campaign.dispersed, z, strict=True)])
-    if campaign.wind is None:
-        return x
-    m = len(campaign.wind.altitude_m)
-    north, east = campaign.wind.components(rng.standard_normal(m), rng.standard_normal(m))
-    return np.concatenate([x, north, east])
+    if campaign.wind is not None:
+        m = len(campaign.wind.altitude_m)
+        north, east = campaign.wind.components(rng.standard_normal(m), rng.standard_normal(m))
+        x = np.concatenate([x, north, east])
+    if campaign.nav_seed_per_run:  # drawn last: the other draws are those without it
+        x = np.append(x, float(rng.integers(0, NAV_SEED_MAX, endpoint=True)))
+    return x
 
 
 def marginal(d: Dispersed, z: float) -> float:
@@ -512,6 +597,8 @@ def dispersed_flight(campaign: Campaign, values: np.ndarray, workdir: Path) -> d
     nd = len(campaign.dispersed)
     if campaign.wind is not None:
         set_wind(flight, campaign.wind.altitude_m, values[nd:])
+    if campaign.nav_seed_per_run:  # an integer below 2^31: exact in the float column
+        flight["gnc"]["navigation"]["seed"] = int(values[-1])
     for d, x in zip(campaign.dispersed, values[:nd], strict=True):
         if d.ref is None:
             _set(flight, d.parts, d, float(x))

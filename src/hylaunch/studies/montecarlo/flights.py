@@ -39,12 +39,22 @@ OUTPUTS = {
 #: the text columns after the outputs
 TEXT_COLUMNS = ("outcome", "outcome_detail", "error_class", "error_message")
 
+#: outputs of a launcher navigating on the INS (``gnc.navigation.mode = "ins"``): the
+#: navigation error norms at insertion (or at the flight's last record) with the filter's
+#: 3-sigma norms and the record's time (:func:`hylaunch.analysis.launcher.navigation_summary`)
+NAV_OUTPUTS = (
+    "nav_position_error_m", "nav_velocity_error_m_s", "nav_attitude_error_deg",
+    "nav_position_3sigma_m", "nav_velocity_3sigma_m_s", "nav_attitude_3sigma_deg",
+    "nav_record_time_s",
+)  # fmt: skip
+
 
 def output_columns(kind: str, flight: dict) -> tuple[str, ...]:
     """Output columns of a campaign: the kind's, and for a launcher the geodetic point and
     time of each stage separation and of the fairing jettison (where the mission drops
     them), then the impact point and time of each dropped body, ``stageK_impact_*`` and
-    ``fairing_impact_*`` (:mod:`hylaunch.analysis.impact`)."""
+    ``fairing_impact_*`` (:mod:`hylaunch.analysis.impact`), and with navigation on the
+    INS the navigation errors (:data:`NAV_OUTPUTS`)."""
     cols = OUTPUTS[kind]
     if kind == "launcher":
         n = len(flight.get("stage", []))
@@ -52,6 +62,9 @@ def output_columns(kind: str, flight: dict) -> tuple[str, ...]:
             cols += tuple(f"{name}_{q}" for q in ("time_s", "lat_deg", "lon_deg", "alt_m"))
         for body in [f"stage{k}" for k in range(1, n)] + ["fairing"]:
             cols += tuple(f"{body}_impact_{q}" for q in ("time_s", "lat_deg", "lon_deg"))
+        nav = flight.get("gnc", {}).get("navigation", {})
+        if isinstance(nav, dict) and nav.get("mode") == "ins":
+            cols += NAV_OUTPUTS
     return cols
 
 
