@@ -18,6 +18,7 @@ from hylaunch.units import LBM
 EX = Path(__file__).resolve().parents[1] / "examples"
 SUB = str(EX / "seed_suborbital.toml")
 ORBIT = str(EX / "seed_launcher.toml")
+IDEAL = str(EX / "missions" / "seed_launcher_ideal.toml")
 
 
 def _run(capsys, *argv):
@@ -183,12 +184,13 @@ def test_microgravity_command_at_the_file_payload(tmp_path, capsys):
 
 @pytest.mark.slow
 def test_sensitivity_command_isp_raises_the_mass_in_orbit(tmp_path, capsys):
-    """Invariant through the command (a few minutes: a 6-DOF flight and two solves): 5 %
-    more Isp on the hybrid stages at the same propellant puts more mass in orbit than the
-    nominal optimum."""
+    """Invariant through the command (about 75 s: a 6-DOF flight and two solves, on the
+    ideal-control file whose optimum converges): 5 % more Isp on the hybrid stages at the
+    same propellant puts more mass in orbit than the nominal optimum (observed 92.9 ->
+    108.1 kg)."""
     out = tmp_path / "s"
     code, stdout, err = _run(
-        capsys, "sensitivity", ORBIT, "--isp-change", "+5%", "--inert-change", "none",
+        capsys, "sensitivity", IDEAL, "--isp-change", "+5%", "--inert-change", "none",
         "--throttle", "none", "--out", str(out), "--json",
     )  # fmt: skip
     assert code == 0, err

@@ -194,7 +194,7 @@ def plot(recs: list[dict], path, key: str = "margin_kg") -> Path:
         for r in rs:
             if not r["converged"]:
                 ax.plot([r["value"]], [r[key]], "rx")
-        ax.set_xlabel(rs[0]["parameter"])
+        ax.set_xlabel(next(r["parameter"] for r in rs if r["parameter"]))
         ax.set_ylabel("optimal payload [kg]" if key == "payload_kg" else "propellant margin [kg]")
         ax.grid(alpha=0.3)
     fig.tight_layout()
