@@ -29,6 +29,7 @@ if str(TOOLS) not in sys.path:
     sys.path.insert(0, str(TOOLS))
 
 from docs_common import EX, GEN, HELP_WIDTH, ROOT, command_line, fly, g, run, table  # noqa: E402
+from docs_gnc import GNC_FAST, GNC_SLOW  # noqa: E402
 from docs_pages import PAGES_FAST, PAGES_SLOW  # noqa: E402
 from docs_results import RESULTS, RESULTS_FAST  # noqa: E402
 from docs_studies import BENCH, STUDIES  # noqa: E402
@@ -134,6 +135,7 @@ FAST: dict[str, Callable[[], dict[str, str]]] = {
     "motor_stage3": motor_stage3,
     **PAGES_FAST,
     **RESULTS_FAST,
+    **GNC_FAST,
 }
 
 # ----------------------------------------------------------------------------- slow
@@ -302,6 +304,7 @@ SLOW: dict[str, Callable[[], dict[str, str]]] = {
     **PAGES_SLOW,
     **STUDIES,
     **RESULTS,
+    **GNC_SLOW,
 }
 
 
