@@ -15,7 +15,6 @@ from collections.abc import Callable
 from pathlib import Path
 
 from docs_common import EX, ROOT, command_line, fly, g, run, table
-from docs_results import RESULTS_BENCH
 
 
 def rocketpy_comparison() -> dict[str, str]:
@@ -388,8 +387,6 @@ def mc_dropped_bodies() -> dict[str, str]:
     s, args = fly(file)
     rows = []
     for b in s.get("dropped_bodies") or []:
-        alt = s.get(f"{b['event']}_alt_m")
-        where = "" if alt is None else f" ({alt / 1e3:.1f} km)"
         if b["impact_lat_deg"] is None:
             impact = ["does not come down", "-", "-"]
         else:
@@ -398,7 +395,7 @@ def mc_dropped_bodies() -> dict[str, str]:
                       f"{b['impact_lat_deg']:.4f}, {b['impact_lon_deg']:.4f}",
                       f"{geo['s12'] / 1e3:.0f} km, {geo['azi1'] % 360:.0f} deg"]  # fmt: skip
         rows.append([b["body"], f"{b['mass_kg']:.1f}", f"{b['ballistic_coefficient_kg_m2']:.1f}",
-                     f"{b['release_time_s']:.1f}{where}", *impact])  # fmt: skip
+                     f"{b['release_time_s']:.1f}", *impact])  # fmt: skip
     header = ["body", "mass [kg]", "beta [kg/m^2]", "released [s]", "impact [s]",
               "impact lat, lon [deg]", "from the pad (distance, azimuth)"]  # fmt: skip
     return {"mc_dropped_bodies.md": table(header, rows) + command_line(*args)}
@@ -484,8 +481,6 @@ BENCH_MC = ("--skip-launcher", "--n-sr", "1000", "--workers", "1")
 
 def bench_mc() -> dict[str, str]:
     """Monte Carlo throughput (``benchmarks/bench_mc.py``), timed."""
-    from docs_studies import _bench
-
     return {"bench_mc.md": _bench("bench_mc.py", *BENCH_MC)}
 
 
@@ -520,11 +515,29 @@ def bench_along_track() -> dict[str, str]:
     return {"bench_along_track.md": _bench("bench_along_track.py")}
 
 
+def bench_sizing() -> dict[str, str]:
+    """One sizing of the 400 km mission without the 6-DOF checks, timed."""
+    return {"bench_sizing.md": _bench("bench_sizing.py")}
+
+
+def bench_navigation() -> dict[str, str]:
+    """CPU time of the navigation components per simulated second, timed."""
+    return {"bench_navigation.md": _bench("bench_navigation.py")}
+
+
+def bench_nav_loop() -> dict[str, str]:
+    """CPU time of a Table-1 flight with the navigation in the loop, timed."""
+    return {"bench_nav_loop.md": _bench("bench_nav_loop.py", "--configs", "hg1700:gps",
+                                        "hg1700:gps:biases")}  # fmt: skip
+
+
 #: timings: written by ``--bench`` on the machine that runs it, never compared by ``--check``
 #: (they vary with the machine and its load)
 BENCH: dict[str, Callable[[], dict[str, str]]] = {
     "bench_vs_rocketpy": bench_vs_rocketpy,
     "bench_along_track": bench_along_track,
     "bench_mc": bench_mc,
-    **RESULTS_BENCH,
+    "bench_sizing": bench_sizing,
+    "bench_navigation": bench_navigation,
+    "bench_nav_loop": bench_nav_loop,
 }
