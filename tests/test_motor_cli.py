@@ -452,7 +452,7 @@ def test_design_help_shows_each_unit(capsys):
         "MPa",
         "psi",
         "s (default)",
-        "Pa^-n",
+        "m/(s*Pa^n)",
         "K (default)",
         "[-]",
         "kPa",

@@ -11,10 +11,13 @@ import numpy as np
 import typer
 
 from hylaunch.cli.options import (
+    BURN_RATE_A_SI,
     Json,
     Plots,
     ambient_option,
     hidden_alias,
+    parse_burn_rate_a,
+    parse_burn_rate_at,
     parse_isp,
     parse_temperature,
     pick,
@@ -270,6 +273,33 @@ def _as_option(exc: ConfigError) -> ConfigError:
     return ConfigError(key, exc.value, exc.expected, exc.unit)
 
 
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+def _burn_rate_law(a_text: str | None, rate_text: str | None, n: float):
+    """(the option that set it, the solid's BurnRateLaw) from --burn-rate-a or --burn-rate
+    and --burn-rate-n; one of the two is required, not both."""
+    from hylaunch.propulsion.regression import BurnRateLaw
+
+    if a_text is not None and rate_text is not None:
+        raise InputError("give either --burn-rate-a or --burn-rate, not both")
+    if not 0.0 <= n < 1.0:
+        raise InputError(f"--burn-rate-n = {n:g}: must lie in [0, 1) for a stable motor")
+    if a_text is None and rate_text is None:
+        raise InputError(
+            "a solid needs its burn-rate law: --burn-rate-a (a of r = a pc^n, e.g. "
+            "'1.33 mm/(s*MPa^n)') or --burn-rate (e.g. '7 mm/s at 70 bar')"
+        )
+    if a_text is not None:
+        return "--burn-rate-a", BurnRateLaw(parse_burn_rate_a(a_text, n), n)
+    return "--burn-rate", BurnRateLaw(parse_burn_rate_at(rate_text, n), n)
+
+
 @app.command("design")
 def design(
     paper: str | None = typer.Option(
@@ -349,15 +379,24 @@ def design(
         help="N2O run-tank temperature at ignition (blowdown): K (default), degC, e.g. "
         f"'280 K'; {N2O_TABLE_T_K[0]:g} to {N2O_TABLE_T_K[1]:g} K (the saturation table)",
     ),
-    burn_rate_a: float | None = typer.Option(
+    burn_rate_a: str | None = typer.Option(
         None,
         "--burn-rate-a",
         metavar="A",
-        help="solid burn-rate coefficient a, in m s^-1 Pa^-n (r = a pc^n; default: none, "
-        "required for a solid)",
+        help="solid burn-rate coefficient a of r = a pc^n: m/(s*Pa^n) (default, as "
+        "openMotor), or any length/(s*pressure^n), e.g. '1.33 mm/(s*MPa^n)', "
+        "'0.03 in/(s*psi^n)' (default: none; a solid needs it or --burn-rate)",
+    ),
+    burn_rate: str | None = typer.Option(
+        None,
+        "--burn-rate",
+        metavar="RATE@PRESSURE",
+        help="solid burn rate at a reference pressure, sets a = r / p^n: m/s, cm/s, mm/s or "
+        "in/s 'at' (or @) a pressure, e.g. '7 mm/s at 70 bar' (default: none; instead of "
+        "--burn-rate-a)",
     ),
     burn_rate_n: float = typer.Option(
-        0.35, "--burn-rate-n", metavar="N", help="solid burn-rate exponent n [-]"
+        0.35, "--burn-rate-n", metavar="N", help="solid burn-rate exponent n [-], in [0, 1)"
     ),
     material: str = typer.Option(
         "al2219-t87",
@@ -391,7 +430,6 @@ def design(
         design_paper_motor,
         example_file_text,
     )
-    from hylaunch.propulsion.regression import BurnRateLaw
     from hylaunch.propulsion.solid_design import design_solid
 
     results = []
@@ -405,6 +443,8 @@ def design(
                 ("--thrust", thrust),
                 ("--burn-time", burn_time),
                 ("--feed", None if feed == "pump" else feed),
+                ("--burn-rate-a", burn_rate_a),
+                ("--burn-rate", burn_rate),
             )
             if v is not None
         ]
@@ -445,15 +485,23 @@ def design(
         }
         try:
             if propellant:
-                if burn_rate_a is None:
-                    raise InputError(
-                        "--burn-rate-a: a solid needs its burn-rate coefficient, "
-                        "a > 0 [m s^-1 Pa^-n]"
-                    )
-                law = BurnRateLaw(burn_rate_a, burn_rate_n)
-                d = design_solid(propellant, thrust_N, burn_time_s, p_c, law, **opts)
+                rate_key, law = _burn_rate_law(burn_rate_a, burn_rate, burn_rate_n)
+                try:
+                    d = design_solid(propellant, thrust_N, burn_time_s, p_c, law, **opts)
+                except ConfigError as exc:
+                    if exc.key != "burn_rate.a":
+                        raise
+                    text = burn_rate_a if rate_key == "--burn-rate-a" else burn_rate
+                    bare = rate_key == "--burn-rate-a" and _is_number(text)
+                    unit = BURN_RATE_A_SI if bare else ""
+                    raise ConfigError(rate_key, text, exc.expected, unit) from None
                 text = design_to_toml(d, "designed solid motor")
             else:
+                if burn_rate_a is not None or burn_rate is not None:
+                    raise InputError(
+                        "--burn-rate-a / --burn-rate: a burn-rate law is for a solid "
+                        "(--propellant); a hybrid's regression law comes with its fuel"
+                    )
                 if not fuel or not oxidizer:
                     raise InputError("a hybrid needs --fuel and --oxidizer (a solid: --propellant)")
                 if feed not in FEEDS:

@@ -165,6 +165,98 @@ def parse_isp(text: str, *, key: str, lo: float, hi: float) -> float:
     return _in_range(value * factor, text, key, ("s", 1.0), lo, hi)
 
 
+#: length units of a burn rate [m per unit] (exact; the international inch)
+BURN_RATE_LENGTHS = {"m": 1.0, "cm": 1.0e-2, "mm": 1.0e-3, "in": 0.0254}
+#: the SI unit of the coefficient a of r = a p^n (openMotor's convention)
+BURN_RATE_A_SI = "m/(s*Pa^n)"
+_NUM = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
+# "mm/(s*MPa^n)", "mm/(s MPa^0.35)", "mm/s/MPa^n", "m s^-1 Pa^-n"
+_A_UNIT = (
+    re.compile(r"^(?P<L>[a-z]+)\s*/\s*\(\s*s\s*[*. ]?\s*(?P<P>[A-Za-z]+)\s*\^\s*(?P<e>\S+?)\s*\)$"),
+    re.compile(r"^(?P<L>[a-z]+)\s*/\s*s\s*/\s*(?P<P>[A-Za-z]+)\s*\^\s*(?P<e>\S+)$"),
+    re.compile(r"^(?P<L>[a-z]+)\s+s\^-1\s+(?P<P>[A-Za-z]+)\^-(?P<e>\S+)$"),
+)
+_RATE_AT = re.compile(rf"^\s*({_NUM})\s*([a-z]+)\s*/\s*s\s*(?:at|@)\s*(.+?)\s*$")
+
+
+def _burn_rate_length(name: str, text: str, key: str) -> float:
+    factor = BURN_RATE_LENGTHS.get(name)
+    if factor is None:
+        raise InputError(
+            f"{key} = {text!r}: unknown length unit {name!r} of the burn rate; use one of "
+            f"{', '.join(BURN_RATE_LENGTHS)}"
+        )
+    return factor
+
+
+def parse_burn_rate_a(text: str, n: float, *, key: str = "--burn-rate-a") -> float:
+    """The coefficient a of Saint Robert's law r = a p^n (Sutton & Biblarz, eq. 12-5) in
+    [m/(s*Pa^n)] from ``"3.7e-5"`` (a bare number is in m/(s*Pa^n), as openMotor writes it)
+    or a number with a unit length/(s*pressure^n): ``"1.33 mm/(s*MPa^n)"``,
+    ``"0.03 in/(s*psi^n)"``, ``"1.33 mm/s/MPa^0.35"`` (a numeric exponent must be ``n``).
+
+    A coefficient in L/(s*P^n) gives r [L/s] with p in P, so a_SI = a * L / P^n with L in
+    [m] and P in [Pa]. ``n``: the pressure exponent [-].
+    """
+    m = _NUMBER_UNIT.match(str(text))
+    if not m:
+        raise InputError(
+            f"{key} = {text!r}: expected a number with an optional unit, e.g. "
+            f"'1.33 mm/(s*MPa^n)' (a bare number is in {BURN_RATE_A_SI})"
+        )
+    value, unit = float(m.group(1)), m.group(2)
+    if not math.isfinite(value) or not value > 0.0:
+        raise InputError(f"{key} = {text!r}: the coefficient must be finite and > 0")
+    if not unit or unit.replace(" ", "") in (BURN_RATE_A_SI, "m/s/Pa^n"):
+        return value
+    parts = next((r.match(unit) for r in _A_UNIT if r.match(unit)), None)
+    if parts is None:
+        raise InputError(
+            f"{key} = {text!r}: unit {unit!r} is not a length/(s*pressure^n), e.g. "
+            f"{BURN_RATE_A_SI} (default), mm/(s*MPa^n), in/(s*psi^n)"
+        )
+    length = _burn_rate_length(parts["L"], text, key)
+    try:
+        pressure = parse_quantity(f"1 {parts['P']}", "pressure", key=key)
+    except InputError:
+        raise InputError(
+            f"{key} = {text!r}: unknown pressure unit {parts['P']!r}; use one of "
+            f"{', '.join(unit_names('pressure'))}"
+        ) from None
+    e = parts["e"]
+    if e != "n":
+        try:
+            exponent = float(e)
+        except ValueError:
+            exponent = math.nan
+        if not abs(exponent - n) <= 1e-9:
+            raise InputError(
+                f"{key} = {text!r}: the unit's exponent {e} is not --burn-rate-n = {n:g}; "
+                "write the exponent as n or give the same value"
+            )
+    return value * length / pressure**n
+
+
+def parse_burn_rate_at(text: str, n: float, *, key: str = "--burn-rate") -> float:
+    """The coefficient a [m/(s*Pa^n)] of r = a p^n from a burn rate at a reference pressure,
+    ``"7 mm/s at 70 bar"`` (or ``@``): a = r_ref / p_ref^n (Sutton & Biblarz, eq. 12-5).
+    The rate in m, cm, mm or in per second; the pressure in any unit of
+    :func:`hylaunch.units.parse_quantity`. ``n``: the pressure exponent [-]."""
+    m = _RATE_AT.match(str(text))
+    if not m:
+        raise InputError(
+            f"{key} = {text!r}: expected a burn rate at a pressure, e.g. '7 mm/s at 70 bar'"
+        )
+    rate = float(m.group(1)) * _burn_rate_length(m.group(2), text, key)
+    if not math.isfinite(rate) or not rate > 0.0:
+        raise InputError(f"{key} = {text!r}: the burn rate must be finite and > 0")
+    try:
+        p_ref = parse_quantity(m.group(3), "pressure", key=key, positive=True)
+    except InputError as exc:  # name the whole text as given, not its pressure part
+        raise InputError(str(exc).replace(repr(m.group(3)), repr(str(text)), 1)) from None
+    return rate / p_ref**n
+
+
 def parse_meshes(text: str, key: str = "--mesh") -> tuple[int, ...]:
     """Interval counts per burn phase of the collocation, coarse to fine, from ``"8,24"``;
     each in [4, 200]."""
