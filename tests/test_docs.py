@@ -155,6 +155,26 @@ def test_user_pages_speak_to_users():
     assert not hits, "\n".join(hits)
 
 
+# A flown orbit ("402.7 x 404.3 km") or a moment shortfall ("1480 N m asked") is the result
+# of a flight: the flight-software pages include it from docs/gen. An input never has this
+# form (a target orbit is one altitude, a vane size is in mm), so the check cannot fire on one.
+FLIGHT_RESULT = re.compile(r"\b\d+(?:\.\d+)? x \d+(?:\.\d+)? km\b|\bN m asked\b")
+GNC_PAGES = [DOCS / n for n in ("gnc_loop.md", "guidance.md", "control.md")]
+
+
+def test_gnc_pages_quote_flight_results_only_from_snippets():
+    """Invariant: the GNC pages' own text quotes no flown orbit and no moment shortfall (the
+    pattern does match such text: the first two lines below)."""
+    assert FLIGHT_RESULT.search("reached 402.72 x 404.30 km") and FLIGHT_RESULT.search(
+        "asked the vanes for 1480 N m asked"
+    )
+    assert not FLIGHT_RESULT.search("120 x 88 mm vanes, 2 x 10 N at 2 m, a 400 km orbit")
+    hits = [f"{p.name}:{n}: {line.strip()}" for p in GNC_PAGES
+            for n, line in enumerate(p.read_text().splitlines(), 1)
+            if FLIGHT_RESULT.search(line)]  # fmt: skip
+    assert not hits, "\n".join(hits)
+
+
 def test_nav_hook_drops_missing_pages_and_adds_unlisted_ones(tmp_path):
     """Invariant: the nav hook lists every top-level page once and no missing page."""
     path = ROOT / "tools" / "docs_nav.py"
