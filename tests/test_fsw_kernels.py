@@ -171,6 +171,110 @@ def test_gain_schedule_matches_python(seed_case):
     assert n >= 600  # stages 1 and 2 at least fly on vanes
 
 
+def _unit(v):
+    v = np.asarray(v, dtype=float)
+    return tuple(float(c) for c in v / np.linalg.norm(v))
+
+
+def _random_tick(rng, fs, cfg, hw, burning):
+    """A random autopilot tick of ``fs`` in configuration ``cfg``: navigation state,
+    shaped steering, air data and the flight software's own state (servos, last command,
+    integral, anti-windup flags, PWM carry, last direction)."""
+    from types import SimpleNamespace
+
+    q = _unit(rng.normal(size=4))
+    om = rng.normal(size=3) * 10.0 ** rng.uniform(-4, -1)
+    m = float(rng.uniform(cfg.final_mass_kg, cfg.initial_mass_kg))
+    y = np.array([7e6, 0.0, 0.0, 0.0, 7e3, 0.0, *q, *om, m])
+    from hylaunch.gnc.attitude import body_axes_I
+
+    b = body_axes_I(*q)
+    d = _unit(np.array(b[0]) + rng.normal(size=3) * 10.0 ** rng.uniform(-4, -0.5))
+    s = _unit(np.array(b[1]) + rng.normal(size=3) * 0.1)
+    w = tuple(float(c) for c in rng.normal(size=3) * 10.0 ** rng.uniform(-4, -1.5))
+    fc = SimpleNamespace(
+        qbar_Pa=float(rng.uniform(0.0, 3e4)), mach=float(rng.uniform(0, 5)),
+        airspeed_m_s=float(rng.uniform(0.5, 1500.0)), p_Pa=float(rng.uniform(0.0, 1e5)),
+        alpha_rad=0.0, beta_rad=0.0,
+    )  # fmt: skip
+    tm = -1.0
+    if burning:  # a tenth of the ticks in the tail-off (the last 2 s of the record)
+        end = cfg.burn_time_s
+        tm = float(rng.uniform(end - 2.0, end) if rng.uniform() < 0.1 else rng.uniform(0, end))
+    lim = 0.35
+    fs.servo = [(float(rng.uniform(-lim, lim)), float(rng.normal() * 0.5)) for _ in range(4)]
+    if rng.uniform() < 0.2:
+        fs.servo = [(0.0, 0.0)] * 4
+    fs.delta_cmd = tuple(float(v) for v in rng.uniform(-lim, lim, 4))
+    fs.integral = tuple(float(v) for v in rng.normal(size=3) * 1e-3)
+    fs._sat = tuple(bool(v) for v in rng.uniform(size=3) < 0.3)
+    fs.rcs_carry = tuple(float(v) for v in rng.normal(size=3) * 1e-3)
+    fs._d_used = None if rng.uniform() < 0.1 else _unit(np.array(d) + rng.normal(size=3) * 0.01)
+    return y, d, s, w, fc, tm
+
+
+def test_autopilot_tick_kernel_matches_python(seed_case):
+    """The whole autopilot tick in one compiled call (tick_kernel: slew, errors, jet
+    check, gain schedule or coast gains, PID with anti-windup, dead band, allocation,
+    servos, PWM) against the Python reference tick (FlightSoftware._slew_limited and
+    _core with the kernels off): the same floats and flags, on random ticks of every
+    configuration burning (tail-off included), coasting, in the slow RCS-only hold and in
+    the ullage burn, with the RCS tank full or empty."""
+    import copy
+
+    from hylaunch.gnc.flight_software import PhaseSpec
+
+    gnc = seed_case.plan.gnc
+    rng = np.random.default_rng(21)
+    seen = {"jet": 0, "tail-off": 0, "coast": 0, "slew": 0, "fallback": 0}
+    for cfg in seed_case.stack.configurations:
+        hw = gnc.hardware(cfg.stage)
+        for kind in ("burn", "coast", "slow", "ullage"):
+            burning = kind == "burn" and cfg.motor is not None
+            fs = FlightSoftware(gnc, seed_case.environment)
+            fs.start_phase(PhaseSpec("program", cfg, burning, 100.0, 0.0 if burning else -1.0,
+                                     slow=kind in ("slow", "ullage"),
+                                     ullage=kind == "ullage"))  # fmt: skip
+            T = fs._period
+            delay = min(gnc.computation_delay_s, T)
+            vanes = hw.vanes if (hw is not None and burning) else None
+            for k in range(60):
+                y, d, s, w, fc, tm = _random_tick(rng, fs, cfg, hw, burning)
+                shaped = k % 9 == 0
+                rcs_max = (0.0, 0.0, 0.0) if k % 7 == 0 else fs._rcs.max_torque_N_m
+                fa, fb = copy.copy(fs), copy.copy(fs)
+                got = fa._core_compiled(y, d, s, w, shaped, fc, cfg, hw, vanes, tm, rcs_max,
+                                        delay, T)  # fmt: skip
+                fk.ENABLED = False
+                try:
+                    if shaped:  # as _autopilot: the shaped reference is not slewed
+                        d_b = fb._d_used = d
+                    else:
+                        d_b = fb._slew_limited(d, T)
+                    ref = fb._core(y, d_b, s, w, fc, cfg, hw, vanes, tm, rcs_max, delay, T)
+                finally:
+                    fk.ENABLED = True
+                if got is None:
+                    seen["fallback"] += 1
+                    continue
+                for i, (a, b) in enumerate(zip(got, ref, strict=True)):
+                    if i == 2:  # the AllocationResult
+                        for f in dataclasses.fields(b):
+                            assert _same(getattr(a, f.name), getattr(b, f.name)), (k, f.name)
+                    else:
+                        assert _same(a, b), (cfg.stage, kind, k, i, a, b)
+                for name in ("integral", "_sat", "_d_used"):
+                    assert _same(getattr(fa, name), getattr(fb, name)), (k, name)
+                jet = any(ref[2].deflections_rad) and vanes is not None
+                seen["jet"] += jet
+                seen["tail-off"] += vanes is not None and not jet
+                seen["coast"] += vanes is None
+                seen["slew"] += fb._d_used != d
+    # every branch was compared, and the compiled form covers the seed configurations
+    assert seen["jet"] > 100 and seen["tail-off"] > 5 and seen["coast"] > 300, seen
+    assert seen["slew"] > 100 and seen["fallback"] == 0, seen
+
+
 @functools.cache
 def _seed_flights():
     from hylaunch.cases.launcher import load_launcher

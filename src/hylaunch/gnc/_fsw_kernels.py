@@ -35,8 +35,9 @@ import numpy as np
 
 from hylaunch.dynamics._dopri_kernels import _jit
 from hylaunch.gnc._guidance_kernels import _max2, _min2
-from hylaunch.gnc._schedule_kernels import design_of, scheduled_gains
+from hylaunch.gnc._schedule_kernels import _gains, design_of, scheduled_gains
 from hylaunch.gnc.allocation import AllocationResult
+from hylaunch.vehicle._launcher_kernels import _at_mass_c, _motor_c
 from hylaunch.vehicle.actuators import G0
 
 #: use the compiled kernels in the flight software (False: the Python reference)
@@ -293,6 +294,173 @@ def pwm_step(p, torque_cmd_N_m, carry_Nms=(0.0, 0.0, 0.0)):
     return (o[0], o[1], o[2]), (o[3], o[4], o[5]), (o[6], o[7], o[8]), o[9]
 
 
+# ----------------------------------------------------------------------------- one tick
+
+# variable input vector of :func:`tick_kernel` (u): the navigation state, the shaped
+# steering, the air data and the flight software's state at the tick
+(U_Q, U_OM, U_MASS, U_D, U_S, U_W, U_SLEW, U_HASLAST, U_LAST, U_TM, U_QBAR, U_MACH, U_V,
+ U_P, U_INT, U_SATP, U_RMAX, U_SERVO, U_OLD, U_CARRY) = (
+    0, 4, 7, 8, 11, 14, 17, 18, 19, 22, 23, 24, 25, 26, 27, 30, 33, 36, 44, 48)  # fmt: skip
+N_U = 51
+# constants of a phase (k): period, limits, actuator constants
+(K_SLEWLIM, K_T, K_VB, K_FMIN, K_CWN, K_DBH, K_DB, K_RB, K_TQ, K_TMIN, K_HASV, K_LIM,
+ K_RATE, K_SWN, K_SZ, K_DELAY, K_PPER, K_PQ, K_PTHR, K_PISP) = (
+    0, 1, 2, 3, 4, 5, 6, 7, 8, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21)  # fmt: skip
+N_K = 22
+# output vector layout (o)
+(O_D, O_ERR, O_M, O_INT, O_AL, O_NT, O_TAU, O_DEF, O_END, O_ON, O_MEAN, O_CARRY, O_PROP,
+ O_JET, O_KP, O_KR, O_STATUS) = (
+    0, 3, 6, 9, 12, 31, 32, 37, 57, 65, 68, 71, 74, 75, 76, 77, 78)  # fmt: skip
+N_O = 79
+
+
+@_jit
+def _slew(d0, d1, d2, l0, l1, l2, lim):
+    """``FlightSoftware._slew_limited``: d turned from the last direction l by at most lim."""
+    c = _max2(-1.0, _min2(1.0, l0 * d0 + l1 * d1 + l2 * d2))
+    ang = math.acos(c)
+    if ang > lim and ang > 1e-12:
+        p0, p1, p2 = d0 - c * l0, d1 - c * l1, d2 - c * l2
+        pn = math.sqrt(p0 * p0 + p1 * p1 + p2 * p2)
+        if pn > 1e-12:
+            cl, sl = math.cos(lim), math.sin(lim)
+            a0 = cl * l0 + sl * p0 / pn
+            a1 = cl * l1 + sl * p1 / pn
+            a2 = cl * l2 + sl * p2 / pn
+            n = math.sqrt(a0 * a0 + a1 * a1 + a2 * a2)
+            return a0 / n, a1 / n, a2 / n
+    return d0, d1, d2
+
+
+@_jit
+def tick_kernel(u, k, cs, rec, mas, grid, rows, cdc, ds):
+    """The autopilot tick after the steering and the air data, in one call: command slew,
+    attitude and rate errors (:mod:`hylaunch.gnc.attitude`), the jet check, the gain
+    schedule or the coast PD gains, the PID with anti-windup
+    (:func:`hylaunch.gnc.autopilot.autopilot_step`), the RCS dead band of the long
+    coasts, the allocation, the four servos over the period and the RCS PWM; the same
+    operations in the same order as ``FlightSoftware._autopilot`` with the kernels above.
+
+    ``u`` : the tick's inputs (layout ``U_*``); ``k`` : the phase's constants (layout
+    ``K_*``); cs, rec, mas, grid, rows, cdc : the configuration's
+    arrays (:func:`hylaunch.gnc._schedule_kernels._config_arrays`); ds : the design
+    array. Returns the outputs (layout ``O_*``); ``o[O_STATUS]`` 1: the gain schedule
+    has no compiled answer here (the caller takes the Python tick)."""
+    o = np.zeros(N_O)
+    q0, q1, q2, q3 = u[U_Q], u[U_Q + 1], u[U_Q + 2], u[U_Q + 3]
+    d0, d1, d2 = u[U_D], u[U_D + 1], u[U_D + 2]
+    if u[U_SLEW] > 0.5 and u[U_HASLAST] > 0.5:
+        d0, d1, d2 = _slew(d0, d1, d2, u[U_LAST], u[U_LAST + 1], u[U_LAST + 2], k[K_SLEWLIM])
+    o[O_D], o[O_D + 1], o[O_D + 2] = d0, d1, d2
+    # body axes (rows of C_BI) and the commanded frame
+    a, b, c, d = q0, q1, q2, q3
+    b10, b11, b12 = a * a + b * b - c * c - d * d, 2.0 * (b * c + a * d), 2.0 * (b * d - a * c)
+    b20, b21, b22 = 2.0 * (b * c - a * d), a * a - b * b + c * c - d * d, 2.0 * (c * d + a * b)
+    b30, b31, b32 = 2.0 * (b * d + a * c), 2.0 * (c * d - a * b), a * a - b * b - c * c + d * d
+    s0, s1, s2 = u[U_S], u[U_S + 1], u[U_S + 2]
+    sd = s0 * d0 + s1 * d1 + s2 * d2
+    y0, y1, y2 = s0 - sd * d0, s1 - sd * d1, s2 - sd * d2
+    n = math.sqrt(y0 * y0 + y1 * y1 + y2 * y2)
+    y0, y1, y2 = y0 / n, y1 / n, y2 / n
+    z0, z1, z2 = d1 * y2 - d2 * y1, d2 * y0 - d0 * y2, d0 * y1 - d1 * y0
+    ex = 0.5 * ((b20 * z0 + b21 * z1 + b22 * z2) - (b30 * y0 + b31 * y1 + b32 * y2))
+    ey = 0.5 * ((b30 * d0 + b31 * d1 + b32 * d2) - (b10 * z0 + b11 * z1 + b12 * z2))
+    ez = 0.5 * ((b10 * y0 + b11 * y1 + b12 * y2) - (b20 * d0 + b21 * d1 + b22 * d2))
+    o[O_ERR], o[O_ERR + 1], o[O_ERR + 2] = ex, ey, ez
+    w0, w1, w2 = u[U_W], u[U_W + 1], u[U_W + 2]
+    px = u[U_OM] - (b10 * w0 + b11 * w1 + b12 * w2)
+    py = u[U_OM + 1] - (b20 * w0 + b21 * w1 + b22 * w2)
+    pz = u[U_OM + 2] - (b30 * w0 + b31 * w1 + b32 * w2)
+    tm, mass, T = u[U_TM], u[U_MASS], k[K_T]
+    ae = cs[5]
+    jet_ok = False
+    if k[K_VB] > 0.5:
+        fv, md = _motor_c(tm, 0.0, rec, ae)
+        jet_ok = fv > 0.0 and md > 0.0 and fv >= k[K_FMIN]
+    kp_v = kr_v = 0.0
+    # mass properties (Configuration.mass_properties): the coast gains and the dead band
+    mmot = mass - cs[0]
+    xl, ixm, iym, _, _, _ = _at_mass_c(mmot, mas)
+    xm = cs[4] + xl
+    sm = cs[1] + mmot * xm
+    xcg = sm / mass
+    iyy = cs[2] + iym + mmot * xm * xm - sm * xcg
+    ixx = cs[3] + ixm
+    if jet_ok:
+        ok, g, kp_v, kr_v = _gains(tm, mass, u[U_QBAR], u[U_MACH], u[U_V], u[U_P], cs, rec,
+                                   mas, grid, rows, cdc, ds)  # fmt: skip
+        if not ok:
+            o[O_STATUS] = 1.0
+            return o
+        kp, kd, ki, kp_r, kd_r = g[0], g[1], g[2], g[3], g[4]
+    else:  # fsw_autopilot._coast_gains
+        wn = k[K_CWN]
+        zc = 0.9
+        kp, kd, ki = iyy * wn * wn, 2 * zc * wn * iyy, 0.0
+        kp_r, kd_r = ixx * wn * wn * 4, 2 * zc * wn * ixx * 2
+    # autopilot_step: PID in pitch and yaw (integral held on a saturated axis), PD in roll
+    ix, iy, iz = u[U_INT], u[U_INT + 1], u[U_INT + 2]
+    iy = iy if u[U_SATP + 1] > 0.5 else iy + ey * T
+    iz = iz if u[U_SATP + 2] > 0.5 else iz + ez * T
+    mx = -(kp_r * ex + kd_r * px)
+    my = -(kp * ey + kd * py + ki * iy)
+    mz = -(kp * ez + kd * pz + ki * iz)
+    if not jet_ok:
+        ix = iy = iz = 0.0
+        if k[K_DBH] > 0.5:  # the RCS-only hold's attitude and rate dead bands
+            db, rb, tmin = k[K_DB], k[K_RB], k[K_TMIN]
+            dbr0 = _max2(rb, k[K_TQ] * tmin / ixx)
+            dbr1 = _max2(rb, k[K_TQ + 1] * tmin / iyy)
+            dbr2 = _max2(rb, k[K_TQ + 2] * tmin / iyy)
+            if not abs(ex) >= 3.0 * db:
+                mx = -kd_r * px if abs(px) >= dbr0 else 0.0
+            if not abs(ey) >= db:
+                my = -kd * py if abs(py) >= dbr1 else 0.0
+            if not abs(ez) >= db:
+                mz = -kd * pz if abs(pz) >= dbr2 else 0.0
+    o[O_M], o[O_M + 1], o[O_M + 2] = mx, my, mz
+    o[O_INT], o[O_INT + 1], o[O_INT + 2] = ix, iy, iz
+    # allocation in the reachable box
+    has_v = k[K_HASV] > 0.5
+    lim = k[K_LIM] if has_v else 0.0
+    rate = k[K_RATE] if has_v else 0.0
+    sv = U_SERVO
+    cur = (u[sv], u[sv + 2], u[sv + 4], u[sv + 6])
+    rmax = (u[U_RMAX], u[U_RMAX + 1], u[U_RMAX + 2])
+    al = _allocate(mx, my, mz, kp_v, kr_v, has_v, lim, rate, cur, T, rmax, True, 1e-9)
+    o[O_AL : O_AL + 19] = al
+    # the four servos over the period (the old command until the delay)
+    servo = ((u[sv], u[sv + 1]), (u[sv + 2], u[sv + 3]), (u[sv + 4], u[sv + 5]),
+             (u[sv + 6], u[sv + 7]))  # fmt: skip
+    idle = True
+    for i in range(8):
+        if not abs(u[sv + i]) < 1e-12:
+            idle = False
+    if not has_v and idle:
+        o[O_NT] = 2.0
+        o[O_TAU + 1] = T
+    else:
+        new = (al[0], al[1], al[2], al[3]) if has_v else (0.0, 0.0, 0.0, 0.0)
+        old = (u[U_OLD], u[U_OLD + 1], u[U_OLD + 2], u[U_OLD + 3])
+        nt, taus, out, end = _advance(k[K_LIM], k[K_RATE], k[K_SWN], k[K_SZ], servo, old,
+                                      new, k[K_DELAY], T)  # fmt: skip
+        o[O_NT] = nt
+        for j in range(5):
+            o[O_TAU + j] = taus[j]
+            for i in range(4):
+                o[O_DEF + 4 * j + i] = out[j][i]
+        for i in range(4):
+            o[O_END + 2 * i], o[O_END + 2 * i + 1] = end[i][0], end[i][1]
+    # RCS PWM of this frame
+    pw = _pwm(k[K_PPER], k[K_PQ], k[K_TMIN], k[K_PTHR], k[K_PISP],
+              (k[K_TQ], k[K_TQ + 1], k[K_TQ + 2]), (al[4], al[5], al[6]),
+              (u[U_CARRY], u[U_CARRY + 1], u[U_CARRY + 2]))  # fmt: skip
+    o[O_ON : O_PROP + 1] = pw
+    o[O_JET] = 1.0 if jet_ok else 0.0
+    o[O_KP], o[O_KR] = kp_v, kr_v
+    return o
+
+
 __all__ = [
     "ENABLED",
     "advance_servos",
@@ -300,4 +468,5 @@ __all__ = [
     "design_of",
     "pwm_step",
     "scheduled_gains",
+    "tick_kernel",
 ]

@@ -19,13 +19,17 @@ from dataclasses import dataclass
 import numpy as np
 
 from hylaunch.gnc import _fsw_kernels as fk
-from hylaunch.gnc.allocation import allocate, vane_box
+from hylaunch.gnc._schedule_kernels import _config_arrays, _design_array
+from hylaunch.gnc.allocation import AllocationResult, allocate, vane_box
 from hylaunch.gnc.attitude import attitude_error, body_axes_I, commanded_axes
 from hylaunch.gnc.autopilot import autopilot_step, design_gains
 from hylaunch.gnc.fsw_guidance import Vec, _dot, _unit
 from hylaunch.gnc.linear import flight_point_from_configuration
 from hylaunch.vehicle import actuators as act
 from hylaunch.vehicle.actuator_command import ActuatorCommand
+
+#: the vane set whose servo constants move idle vanes back to zero (no vanes in the jet)
+_IDLE_VANES = act.JetVaneParams()
 
 
 class AutopilotTick:
@@ -37,22 +41,64 @@ class AutopilotTick:
         p = self.p
         T = self._period
         y = self._nav_state(commands, x)
-        b = body_axes_I(*y[6:10].tolist())
         dI, sI, wI = self.steering_at(t)
-        if self._ramp_from is not None:
+        shaped = self._ramp_from is not None
+        if shaped:
+            b = body_axes_I(*y[6:10].tolist())
             dI, sI, wI = self._ramp_in(t, dI, sI, wI, b, y[10:13].tolist())
             self._d_used = dI  # the shaped reference is rate-limited itself
-        else:
-            dI = self._slew_limited(dI, T)
-        err = attitude_error(b, commanded_axes(dI, sI))
-        wc = (_dot(b[0], wI), _dot(b[1], wI), _dot(b[2], wI))
-        om = y[10:13].tolist()
-        rate_err = (om[0] - wc[0], om[1] - wc[1], om[2] - wc[2])
         fc = self._air_data(t, y, commands.get("phase", "flight"))
         cfg = sp.cfg
         hw = p.hardware(cfg.stage)
         t_motor = sp.t_motor_start_s + (t - sp.t_start_s) if sp.burning else -1.0
         vanes = hw.vanes if (hw is not None and sp.burning) else None
+        rcs = self._rcs
+        # the RCS tank: empty once the load is spent (thrusters and ullage stop)
+        empty = self.rcs_used_at(t) >= p.rcs_propellant_kg
+        rcs_max = (0.0, 0.0, 0.0) if empty else rcs.max_torque_N_m
+        delay = min(p.computation_delay_s, T)
+        core = None
+        if fk.ENABLED:
+            core = self._core_compiled(y, dI, sI, wI, shaped, fc, cfg, hw, vanes, t_motor,
+                                       rcs_max, delay, T)  # fmt: skip
+        if core is None:
+            if not shaped:
+                dI = self._slew_limited(dI, T)
+            core = self._core(y, dI, sI, wI, fc, cfg, hw, vanes, t_motor, rcs_max, delay, T)
+        err, m_cmd, al, new_cmd, taus, deltas, servo, on, mean, carry, prop = core
+        self.rcs_carry = carry
+        ull = p.ullage_thrust_N if (sp.ullage and not empty) else 0.0
+        ull_prop = ull * T / (rcs.propellant.isp_s * act.G0)
+        flow_new = (prop + ull_prop) / T
+        # propellant: the previous command's flow until the switch, then the new one
+        used0 = self.rcs_used_at(t)
+        flow = (self.rcs_flow_kg_s * delay + flow_new * (T - delay)) / T
+        self.rcs_used_kg, self.t_rcs, self.rcs_flow_kg_s = used0, t, flow
+        thr0 = self.throttle
+        if hw is not None and hw.throttle is not None and sp.burning:
+            self.throttle = act.throttle_step(hw.throttle, thr0, 1.0, T)
+        cmd = ActuatorCommand(
+            t, taus, deltas, t + delay, self.rcs_cmd, mean, self.ullage_cmd, ull,
+            (thr0, self.throttle), T, err,
+        )  # fmt: skip
+        self.rcs_cmd, self.ullage_cmd, self.delta_cmd = mean, ull, new_cmd
+        self.servo, self.t_servo = servo, t + T
+        self.last_act = cmd
+        self.act_t.append(t)
+        self.act_cmds.append(cmd)
+        self._log_tick(t, cfg, sp, deltas, new_cmd, al, m_cmd, err, on, thr0, ull, fc, empty)
+        return {"act": cmd, "mass_flow_kg_s": flow}
+
+    def _core(self, y, dI, sI, wI, fc, cfg, hw, vanes, t_motor, rcs_max, delay, T):
+        """The tick's control law after the steering (the Python reference of
+        :func:`hylaunch.gnc._fsw_kernels.tick_kernel`): errors, gains, PID, dead band,
+        allocation, servos and PWM; sets ``integral`` and ``_sat``."""
+        sp, p = self.spec, self.p
+        b = body_axes_I(*y[6:10].tolist())
+        err = attitude_error(b, commanded_axes(dI, sI))
+        wc = (_dot(b[0], wI), _dot(b[1], wI), _dot(b[2], wI))
+        om = y[10:13].tolist()
+        rate_err = (om[0] - wc[0], om[1] - wc[1], om[2] - wc[2])
         jet_ok = False
         kp_v = kr_v = 0.0
         if vanes is not None:
@@ -102,10 +148,6 @@ class AutopilotTick:
         self.integral = integ
         lim = vanes.max_deflection_rad if vanes is not None else 0.0
         cur = tuple(s[0] for s in self.servo)
-        rcs = self._rcs
-        # the RCS tank: empty once the load is spent (thrusters and ullage stop)
-        empty = self.rcs_used_at(t) >= p.rcs_propellant_kg
-        rcs_max = (0.0, 0.0, 0.0) if empty else rcs.max_torque_N_m
         if fk.ENABLED:  # compiled vane_box + allocate
             rate = vanes.max_rate_rad_s if vanes is not None else 0.0
             cur_v = cur if vanes is not None else None
@@ -117,34 +159,83 @@ class AutopilotTick:
             al = allocate(m_cmd, (kp_v, kr_v), box, rcs_max, True)
         self._sat = al.saturated
         # vane servos over the period: old command until the delay, then the new one
-        delay = min(p.computation_delay_s, T)
         new_cmd = al.deflections_rad if vanes is not None else (0.0, 0.0, 0.0, 0.0)
         taus, deltas, servo = self._advance_servos(vanes, new_cmd, delay, T)
         # RCS PWM for this frame
         pwm = fk.pwm_step if fk.ENABLED else act.pwm_step
-        on, mean, carry, prop = pwm(rcs, al.rcs_torque_N_m, self.rcs_carry)
-        self.rcs_carry = carry
-        ull = p.ullage_thrust_N if (sp.ullage and not empty) else 0.0
-        ull_prop = ull * T / (rcs.propellant.isp_s * act.G0)
-        flow_new = (prop + ull_prop) / T
-        # propellant: the previous command's flow until the switch, then the new one
-        used0 = self.rcs_used_at(t)
-        flow = (self.rcs_flow_kg_s * delay + flow_new * (T - delay)) / T
-        self.rcs_used_kg, self.t_rcs, self.rcs_flow_kg_s = used0, t, flow
-        thr0 = self.throttle
-        if hw is not None and hw.throttle is not None and sp.burning:
-            self.throttle = act.throttle_step(hw.throttle, thr0, 1.0, T)
-        cmd = ActuatorCommand(
-            t, taus, deltas, t + delay, self.rcs_cmd, mean, self.ullage_cmd, ull,
-            (thr0, self.throttle), T, err,
+        on, mean, carry, prop = pwm(self._rcs, al.rcs_torque_N_m, self.rcs_carry)
+        return err, m_cmd, al, new_cmd, taus, deltas, servo, on, mean, carry, prop
+
+    def _core_compiled(self, y, dI, sI, wI, shaped, fc, cfg, hw, vanes, t_motor, rcs_max,
+                       delay, T):  # fmt: skip
+        """:meth:`_core` (with the command slew) in one compiled call
+        (:func:`hylaunch.gnc._fsw_kernels.tick_kernel`); None when the configuration has
+        no compiled form or the gain schedule none here (then :meth:`_core` runs)."""
+        kc = self._tick_constants(cfg, hw, vanes, delay, T)
+        if kc is None:
+            return None
+        k, arrays, ds = kc
+        last = getattr(self, "_d_used", None)
+        u = np.array((
+            *y[6:14].tolist(), *dI, *sI, *wI, 0.0 if shaped else 1.0,
+            0.0 if last is None else 1.0, *(last if last is not None else (0.0, 0.0, 0.0)),
+            t_motor, fc.qbar_Pa, fc.mach, fc.airspeed_m_s, fc.p_Pa, *self.integral,
+            *getattr(self, "_sat", (False, False, False)), *rcs_max,
+            *(v for ds_ in self.servo for v in ds_), *self.delta_cmd, *self.rcs_carry,
+        ), dtype=float)  # fmt: skip
+        o = fk.tick_kernel(u, k, *arrays, ds)
+        if o[fk.O_STATUS] != 0.0:
+            return None
+        v = o.tolist()
+        self._d_used = (v[0], v[1], v[2])
+        self.integral = (v[9], v[10], v[11])
+        a = v[fk.O_AL : fk.O_AL + 19]
+        al = AllocationResult(
+            (a[0], a[1], a[2], a[3]), (a[4], a[5], a[6]), (v[6], v[7], v[8]),
+            (a[7], a[8], a[9]), (a[10], a[11], a[12]), (a[13] > 0.5, a[14] > 0.5, a[15] > 0.5),
+            (a[16] > 0.5, a[17] > 0.5, a[18] > 0.5),
         )  # fmt: skip
-        self.rcs_cmd, self.ullage_cmd, self.delta_cmd = mean, ull, new_cmd
-        self.servo, self.t_servo = servo, t + T
-        self.last_act = cmd
-        self.act_t.append(t)
-        self.act_cmds.append(cmd)
-        self._log_tick(t, cfg, sp, deltas, new_cmd, al, m_cmd, err, on, thr0, ull, fc, empty)
-        return {"act": cmd, "mass_flow_kg_s": flow}
+        self._sat = al.saturated
+        nt = int(v[fk.O_NT])
+        taus = tuple(v[fk.O_TAU : fk.O_TAU + nt])
+        dd = v[fk.O_DEF : fk.O_DEF + 20]
+        deltas = tuple((dd[4 * j], dd[4 * j + 1], dd[4 * j + 2], dd[4 * j + 3]) for j in range(nt))
+        e = v[fk.O_END : fk.O_END + 8]
+        servo = [(e[0], e[1]), (e[2], e[3]), (e[4], e[5]), (e[6], e[7])]
+        new_cmd = al.deflections_rad if vanes is not None else (0.0, 0.0, 0.0, 0.0)
+        w = v[fk.O_ON : fk.O_PROP + 1]
+        return ((v[3], v[4], v[5]), (v[6], v[7], v[8]), al, new_cmd, taus, deltas, servo,
+                (w[0], w[1], w[2]), (w[3], w[4], w[5]), (w[6], w[7], w[8]), w[9])  # fmt: skip
+
+    def _tick_constants(self, cfg, hw, vanes, delay: float, T: float):
+        """(constants (``K_*``), the configuration's arrays, the design array) of the
+        compiled tick in this phase, kept while the phase lasts; None without a compiled
+        form (no motor, or aerodynamics other than a LauncherAero)."""
+        hit = getattr(self, "_kc", None)
+        if hit is not None:
+            (s0, v0, d0, t0), out = hit
+            if s0 is self.spec and v0 is vanes and d0 == delay and t0 == T:
+                return out
+        p, sp, rcs = self.p, self.spec, self._rcs
+        hv = hw.vanes if hw is not None and hw.vanes is not None else _IDLE_VANES
+        arrays = _config_arrays(cfg, hv, hw.jet_gamma if hw is not None else 1.2,
+                                hw.area_ratio if hw is not None else 10.0)  # fmt: skip
+        out = None
+        if arrays is not None:
+            sv = vanes if vanes is not None else _IDLE_VANES
+            k = np.array((
+                p.command_rate_limit_rad_s * T, T, 0.0 if vanes is None else 1.0,
+                p.vane_min_thrust_fraction * self._f_vac_peak, p.coast_natural_frequency_rad_s,
+                1.0 if (sp.slow and not sp.ullage) else 0.0, p.coast_deadband_rad,
+                p.coast_rate_band_rad_s, *rcs.max_torque_N_m, rcs.propellant.min_on_time_s,
+                0.0 if vanes is None else 1.0, sv.max_deflection_rad, sv.max_rate_rad_s,
+                sv.servo_natural_frequency_rad_s, sv.servo_damping, delay,
+                rcs.control_period_s, rcs.valve_resolution_s, rcs.thrust_N, rcs.propellant.isp_s,
+            ), dtype=float)  # fmt: skip
+            ds = _design_array(fk.design_of(p), hv.servo_natural_frequency_rad_s)
+            out = (k, arrays, ds.copy())
+        self._kc = ((sp, vanes, delay, T), out)
+        return out
 
     def _ramp_in(self, t: float, d: Vec, s: Vec, w: Vec, b, om) -> tuple[Vec, Vec, Vec]:
         """The shaped command after an ignition (``ignition_ramp_s``).

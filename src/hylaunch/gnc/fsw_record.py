@@ -37,15 +37,22 @@ class TickLog:
         ``sat_*`` flags an axis whose moment fell short of the demand or whose vane
         command was clipped to its stop or rate limit (the RCS making up the rest)."""
         sol = self.peg_sol if sp.kind == "peg" else None
+        cut = (math.nan, math.nan)
+        if sol:  # the predicted cutoff's altitude and speed, once per guidance solution
+            hit = getattr(self, "_cut_log", None)
+            if hit is None or hit[0] is not sol:
+                hit = (sol, (np.linalg.norm(sol.r_cut_I) - self.env.planet.a_m,
+                             float(np.linalg.norm(sol.v_cut_I))))  # fmt: skip
+                self._cut_log = hit
+            cut = hit[1]
+        sat, clip, sv = al.saturated, al.clipped, self.servo
         self.log.append((
             t, cfg.stage or 0, sp.kind, *deltas[0], *new_cmd,
-            *(s[1] for s in self.servo),
-            *(a or b for a, b in zip(al.saturated, al.clipped, strict=True)), *m_cmd,
+            sv[0][1], sv[1][1], sv[2][1], sv[3][1],
+            sat[0] or clip[0], sat[1] or clip[1], sat[2] or clip[2], *m_cmd,
             *al.achieved_N_m, *al.available_N_m, *err, *on, self.rcs_used_kg, thr0,
             sol.tgo_s - (t - sol.t_ref_s) if sol else math.nan,
-            sol.t_cutoff_s if sol else math.nan,
-            (np.linalg.norm(sol.r_cut_I) - self.env.planet.a_m) if sol else math.nan,
-            float(np.linalg.norm(sol.v_cut_I)) if sol else math.nan,
+            sol.t_cutoff_s if sol else math.nan, cut[0], cut[1],
             ull, fc.qbar_Pa, math.degrees(math.hypot(fc.alpha_rad, fc.beta_rad)), float(empty),
         ))  # fmt: skip
 
