@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import copy
 import functools
+import inspect
 import math
 from collections.abc import Callable
 from dataclasses import replace
@@ -31,11 +32,13 @@ def _note(generator: str, what: str) -> str:
 def gnc_defaults() -> dict[str, str]:
     """The flight software's rates, delays and shaping limits as the code defaults them
     (``GncParams``), the table of docs/gnc_loop.md."""
+    from hylaunch.gnc.burn_estimate import BurnEstimator
     from hylaunch.gnc.flight_software import GncParams
     from hylaunch.vehicle.actuators import RCS_PRESETS, JetVaneParams, RcsParams
     from hylaunch.vehicle.actuators import ThrottleParams as act_throttle
 
     p, v, r = GncParams(), JetVaneParams(), RcsParams()
+    est = inspect.signature(BurnEstimator).parameters
     rows = [
         ["navigation (`TrueStateNavigation`)", "autopilot rate", "0", "the plant state",
          "`nav` (the INS/EKF of the navigation page has the same interface)"],
@@ -64,10 +67,15 @@ def gnc_defaults() -> dict[str, str]:
         ["vanes steer above this fraction of the stage's peak vacuum thrust "
          "(`vane_min_thrust_fraction`; below it the RCS holds)",
          g(p.vane_min_thrust_fraction), "-"],
+        ["motor measurement window (`BurnEstimator` `window_s`)", g(est["window_s"].default),
+         "s"],
+        ["thrust measured from the acceleration below (`BurnEstimator` `q_vacuum_Pa`)",
+         g(est["q_vacuum_Pa"].default), "Pa"],
         ["load-relief limit of the commanded q alpha (`q_alpha_limit_Pa_rad`)",
          g(p.q_alpha_limit_Pa_rad / DEG / 1e3), "kPa deg"],
     ]  # fmt: skip
-    note = _note("gnc_defaults", "the defaults of `gnc.flight_software.GncParams`;"
+    note = _note("gnc_defaults", "the defaults of `gnc.flight_software.GncParams` and "
+                 "`gnc.burn_estimate.BurnEstimator`;"
                  " a launcher file's `[gnc]` section overrides some of them")  # fmt: skip
     t = act_throttle()
     hw = [
