@@ -21,7 +21,8 @@ name = "..."
 [gnc]         control = "ideal" | "actuators", guidance_rate_hz, peg_period_s,
               guidance_delay_s, autopilot_rate_hz, computation_delay_s,
               coast_autopilot_rate_hz, coast_natural_frequency_rad_s, cutoff_altitude_m,
-              q_blend_Pa, q_alpha_limit_kPa_deg, ullage_thrust_N, ullage_s
+              q_blend_Pa, q_alpha_limit_kPa_deg, ullage_thrust_N, ullage_s,
+              path_time_constant_s
 [gnc.rcs]     propellant = "nitrogen" | "hydrazine", thrust_N, roll_arm_m, propellant_kg
 [[gnc.stage]] vanes, vane_chord_m, vane_span_m, vane_thickness_m, vane_effectiveness,
               max_deflection_deg, max_rate_deg_s, jet_gamma, area_ratio, throttle
@@ -201,6 +202,7 @@ class GncFileConfig(Schema):
     q_alpha_limit_kPa_deg: float = Field(150.0, gt=0.0, le=1000.0)
     ullage_thrust_N: float = Field(20.0, ge=0.0, le=1000.0)
     ullage_s: float = Field(10.0, ge=0.0, le=120.0)
+    path_time_constant_s: float = Field(0.0, ge=0.0, le=100.0)
     rcs: RcsConfig = RcsConfig()
     stage: list[StageGncConfig] = Field(default_factory=list)
     navigation: NavigationFileConfig = NavigationFileConfig()
@@ -365,6 +367,7 @@ def build_gnc(g: GncFileConfig, n_stages: int, ground_alt_m: float = 0.0):
         q_blend_Pa=g.q_blend_Pa, cutoff_altitude_m=g.cutoff_altitude_m, rcs=rcs,
         rcs_propellant_kg=g.rcs.propellant_kg, ullage_thrust_N=g.ullage_thrust_N,
         ullage_s=g.ullage_s, stages=tuple(stages), navigation=nav,
+        path_time_constant_s=g.path_time_constant_s,
     )  # fmt: skip
 
 

@@ -18,7 +18,9 @@ Control*, sec. 2.7 for linear-tangent steering):
   tau = (t - t0) / (tf - t0), theta the pitch above the local horizontal in the current
   orbit plane;
 - :class:`PitchTable`: pitch above the local horizontal vs time (linear interpolation);
-- :class:`Prograde`: along the inertial velocity (circularisation burn, coasts).
+- :class:`Prograde`: along the inertial velocity (circularisation burn, coasts);
+- :class:`PathTracking`: stage 1 closed on the trajectory, the flight-path angle of a
+  reference ascent vs altitude (:class:`ReferencePath`) tracked at a set time constant.
 """
 
 from __future__ import annotations
@@ -189,6 +191,141 @@ class LiftoffProgram:
         up_now = up_I(t + self.t_ref_s, fc.lat_rad, fc.lon_rad, omega_E)
         s = _cross(d, up_now)
         return d, (_unit(s) if _dot(s, s) > 1e-8 else stb), (0.0, 0.0, 0.0)
+
+
+G0 = 9.80665  # [m/s^2] standard gravity (the path-tracking gain's acceleration scale)
+
+
+def local_axes(t: float, lat: float, lon: float, azimuth: float, omega: float):
+    """(up, along-azimuth horizontal, starboard) of the geodetic local frame at (lat, lon
+    [rad]) in ECI at time t [s] (Earth rate omega [rad/s]; azimuth clockwise from north)."""
+    lo = lon + omega * t
+    sl, cl, so, co = math.sin(lat), math.cos(lat), math.sin(lo), math.cos(lo)
+    north = (-sl * co, -sl * so, cl)
+    east = (-so, co, 0.0)
+    up = (cl * co, cl * so, sl)
+    ca, sa = math.cos(azimuth), math.sin(azimuth)
+    fwd = (ca * north[0] + sa * east[0], ca * north[1] + sa * east[1], ca * north[2])
+    stb = (-sa * north[0] + ca * east[0], -sa * north[1] + ca * east[1], -sa * north[2])
+    return up, fwd, stb
+
+
+@dataclass(frozen=True)
+class ReferencePath:
+    """The flight-path angle of a reference ascent vs altitude: gamma_E(h), the angle of the
+    Earth-relative velocity above the local horizontal in the launch plane (past 90 deg: tilted
+    back up-range) [rad], at strictly increasing geodetic altitudes ``alt_m`` [m]."""
+
+    alt_m: tuple[float, ...]
+    gamma_rad: tuple[float, ...]
+
+    def __post_init__(self) -> None:
+        if len(self.alt_m) != len(self.gamma_rad) or len(self.alt_m) < 2:
+            raise InputError("reference path: alt_m and gamma_rad need the same length >= 2")
+        if any(b <= a for a, b in zip(self.alt_m, self.alt_m[1:], strict=False)):
+            raise InputError("reference path: alt_m must increase")
+
+    def gamma(self, alt_m: float) -> float | None:
+        """Reference flight-path angle at ``alt_m`` [rad] (linear interpolation; the first
+        value below the path, None above its end)."""
+        hs = self.alt_m
+        if alt_m > hs[-1]:
+            return None
+        if alt_m <= hs[0]:
+            return self.gamma_rad[0]
+        k = bisect_right(hs, alt_m) - 1
+        f = (alt_m - hs[k]) / (hs[k + 1] - hs[k])
+        return self.gamma_rad[k] + f * (self.gamma_rad[k + 1] - self.gamma_rad[k])
+
+
+def path_from_samples(alt_m, v_ned, azimuth_rad: float, min_speed_m_s: float = 1.0):
+    """A :class:`ReferencePath` from a flown ascent: samples (altitude [m], Earth-relative
+    velocity NED [m/s]) in time order; the samples slower than ``min_speed_m_s`` and those
+    not above every earlier altitude are left out."""
+    ca, sa = math.cos(azimuth_rad), math.sin(azimuth_rad)
+    hs: list[float] = []
+    gs: list[float] = []
+    for h, (vn, ve, vd) in zip(alt_m, v_ned, strict=True):
+        if math.sqrt(vn * vn + ve * ve + vd * vd) < min_speed_m_s or (hs and h <= hs[-1]):
+            continue
+        hs.append(float(h))
+        gs.append(math.atan2(-vd, vn * ca + ve * sa))
+    return ReferencePath(tuple(hs), tuple(gs))
+
+
+@dataclass(frozen=True)
+class PathTracking:
+    """Stage-1 guidance closed on the trajectory: the flight-path angle of a reference
+    ascent vs altitude, tracked with a first-order error dynamics.
+
+    Parameters
+    ----------
+    program : the stage-1 program (its pad attitude on the rail and its launch plane)
+    path : the reference flight-path angle vs altitude (:class:`ReferencePath`), e.g. the
+        nominal vehicle's ascent on ``program`` in calm air
+    time_constant_s : time constant tau of the flight-path error [s]
+    max_correction_rad : largest angle between the command and the reference direction [rad]
+
+    Notes
+    -----
+    With u_ref the unit vector at the reference angle gamma_ref(h) in the launch plane and
+    v_hat the unit Earth-relative velocity, the command is d = unit(u_ref + K (u_ref - v_hat)),
+    K = V / (g0 tau). Flight-path dynamics (Wiesel, *Spaceflight Dynamics*, ch. 9):
+    V dgamma/dt = a sin(theta - gamma) - g cos(gamma) (+ lift), a = T/m; the thrust is then
+    (1 + K) e off the velocity for an error e = gamma_ref - gamma, and to first order
+    de/dt = -(a / (g0 tau) + (a - g sin gamma) / V) e: the first term decays with the time
+    constant tau g0 / a (between tau / 2 and tau for a thrust-to-weight ratio of 1 to 2, at
+    any speed), the second is the gravity turn's own (dV/dt / V). The cross-range velocity is nulled
+    the same way (u_ref has none). The gravity turn of an open-loop program is neutrally
+    stable in gamma: an error (a wind's drift at low speed, a weaker motor) grows over the
+    burn of a stage near T/W 1. Above the path's end the command is the Earth-relative
+    velocity (a gravity turn). Load relief towards the air-relative velocity is applied
+    by the flight software on top of it.
+    """
+
+    program: LiftoffProgram
+    path: ReferencePath
+    time_constant_s: float = 5.0
+    max_correction_rad: float = math.radians(10.0)
+    air_relative: bool = True
+
+    def _pad_axes(self, t: float, omega: float) -> tuple[Vec, Vec, Vec]:
+        return self.program._pad_axes(t, omega)
+
+    def command(self, t: float, x, fc, omega_E: float) -> tuple[Vec, Vec, Vec]:
+        """Commanded (d_I, s_I, w_I) at time t [s] (w_I = 0: no feed-forward rate)."""
+        pr = self.program
+        ramp = (t - pr.t_ref_s - pr.vertical_s) / max(pr.kick_s, 1.0)
+        if fc.phase == "rail" or ramp <= 0.0:
+            return pr.command(t, x, fc, omega_E)
+        vn, ve, vd = fc.v_ned
+        if self.air_relative:
+            wn, we, wd = fc.wind_ned
+            vn, ve, vd = vn - wn, ve - we, vd - wd
+        az = self.program.azimuth_rad
+        ca, sa = math.cos(az), math.sin(az)
+        v_fwd, v_stb, v_up = vn * ca + ve * sa, -vn * sa + ve * ca, -vd
+        v = math.sqrt(vn * vn + ve * ve + vd * vd)
+        g_ref = self.path.gamma(fc.alt_m)
+        if v < 1.0:
+            return self.program.command(t, x, fc, omega_E)
+        if g_ref is None:  # beyond the reference: the gravity turn on the Earth-relative velocity
+            ref = (v_fwd / v, v_stb / v, v_up / v)
+            corr = (0.0, 0.0, 0.0)
+        else:
+            ref = (math.cos(g_ref), 0.0, math.sin(g_ref))
+            r = min(ramp, 1.0)  # faded in smoothly (no step of the command's rate)
+            k = r * r * (3.0 - 2.0 * r) * v / (G0 * self.time_constant_s)
+            corr = (k * (ref[0] - v_fwd / v), k * (-v_stb / v), k * (ref[2] - v_up / v))
+        a, b, c = _unit((ref[0] + corr[0], ref[1] + corr[1], ref[2] + corr[2]))
+        cos_lean = _dot((a, b, c), ref)
+        if cos_lean < math.cos(self.max_correction_rad):  # capped: turned from ref by the cap
+            p = _unit((a - cos_lean * ref[0], b - cos_lean * ref[1], c - cos_lean * ref[2]))
+            cm, sm = math.cos(self.max_correction_rad), math.sin(self.max_correction_rad)
+            a, b, c = (cm * ref[0] + sm * p[0], cm * ref[1] + sm * p[1], cm * ref[2] + sm * p[2])
+        up, fwd, stb = local_axes(t, fc.lat_rad, fc.lon_rad, az, omega_E)
+        d = _unit(tuple(a * fwd[i] + b * stb[i] + c * up[i] for i in range(3)))
+        return d, stb, (0.0, 0.0, 0.0)
 
 
 def air_velocity_I(x, fc) -> Vec:

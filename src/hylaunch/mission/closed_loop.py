@@ -30,7 +30,14 @@ from hylaunch.dynamics.events import Event, time_event
 from hylaunch.dynamics.state import initial_state
 from hylaunch.errors import InputError
 from hylaunch.gnc.flight_software import FlightSoftware, PhaseSpec
-from hylaunch.gnc.guidance import HoldInertial, Prograde, TargetPlane, hold_current
+from hylaunch.gnc.guidance import (
+    HoldInertial,
+    PathTracking,
+    Prograde,
+    TargetPlane,
+    hold_current,
+    path_from_samples,
+)
 from hylaunch.gnc.navigation.loop import navigated_state
 from hylaunch.gnc.peg import InverseSquare, Peg
 from hylaunch.gnc.peg_adapter import remaining_burn
@@ -76,6 +83,33 @@ def _upper_peg(know, env, plan, k: int, x) -> Peg:
     return Peg(target, tuple(burns), InverseSquare(gm), period_s=g.peg_period_s)
 
 
+def reference_path(know, env, plan, law, x0, rail):
+    """The stage-1 reference flight-path angle vs altitude
+    (:class:`~hylaunch.gnc.guidance.ReferencePath`): the flight software's vehicle
+    ``know`` flown by the flight software on the open-loop stage-1 program ``law`` in calm
+    air, with the true state, from the pad state ``x0`` to its burnout: the ascent the
+    program gives the nominal vehicle (pre-flight trajectory design, not a measurement).
+    Its phase is not reported to the status observers."""
+    from hylaunch.earth.wind import ConstantWind
+    from hylaunch.mission import phases
+
+    calm = replace(env, wind=ConstantWind())
+    gnc = replace(plan.gnc, navigation=None)
+    run = _Runner(know, calm, replace(plan, gnc=gnc))
+    run.fsw, run.knowledge = FlightSoftware(gnc, calm), know
+    cfg = know.configurations[0]
+    evs = [time_event(cfg.motor_end_time_s, "stage1_burnout", True)]
+    spec = PhaseSpec("program", None, True, 0.0, 0.0, law=law)
+    observers = list(phases.PHASE_OBSERVERS)
+    phases.PHASE_OBSERVERS.clear()
+    try:
+        run.run("stage1", x0, 0.0, None, True, 0.0, evs, rail=rail, spec=spec)
+    finally:
+        phases.PHASE_OBSERVERS.extend(observers)
+    traj = run.phases[-1].traj
+    return path_from_samples(traj.alt_m, traj.v_ned, plan.azimuth_rad)
+
+
 def _n(stack) -> int:
     return max(c.stage or 0 for c in stack.configurations)
 
@@ -104,6 +138,10 @@ def fly_closed_loop(stack, env, plan, knowledge=None) -> MissionResult:
         aborted = "no lift-off: stage-1 thrust never exceeds the weight"
         n_stages = 0
     law = replace(p.liftoff, t_ref_s=t_lift or 0.0)
+    law1 = law
+    if p.gnc.path_time_constant_s > 0.0 and t_lift is not None:
+        path = reference_path(know, env, p, law, x, rail)
+        law1 = PathTracking(law, path, p.gnc.path_time_constant_s)
     peg = None
     for k in range(1, n_stages + 1):
         cfg = run.cfg
@@ -112,7 +150,7 @@ def fly_closed_loop(stack, env, plan, knowledge=None) -> MissionResult:
         last = k == n_stages
         evs = [time_event(t + cfg.motor_end_time_s, f"stage{k}_burnout", True)]
         if k == 1:
-            spec = PhaseSpec("program", None, True, t, 0.0, law=law)
+            spec = PhaseSpec("program", None, True, t, 0.0, law=law1)
         else:
             if peg is None:  # the target plane from the navigated state
                 peg = _upper_peg(know, env, p, k, navigated_state(fsw, t, x))
