@@ -377,9 +377,14 @@ def _variant(file: str, option: str) -> dict:
     case = validate_launcher(data, path)
     if edit_gnc is not None:
         case = replace(case, plan=replace(case.plan, gnc=edit_gnc(case.plan.gnc)))
+    import numpy as np
+
     flown = fly_launcher(case)
     events = [{"name": e.name, "time_s": float(e.time_s)} for e in flown.result.traj.events]
-    return {"events": events, **flown.summary}
+    moment = np.linalg.norm(np.asarray(flown.samples.control_moment_B), axis=1)
+    k = int(np.nanargmax(moment))
+    return {"events": events, "max_control_moment_time_s": float(flown.t_samples[k]),
+            **flown.summary}  # fmt: skip
 
 
 def _set(section: str, key: str, value):
@@ -410,17 +415,21 @@ VARIANTS: dict[str, tuple] = {
 }  # fmt: skip
 
 
+def _after(s: dict, t_s: float) -> str:
+    """The text ", x s after EVENT" for the flight's last event at or before ``t_s`` [s]."""
+    before = [e for e in s.get("events", []) if e["time_s"] <= t_s + 1e-9]
+    if not before:
+        return ""
+    return f", {t_s - before[-1]['time_s']:.1f} s after {before[-1]['name'].replace('_', ' ')}"
+
+
 def _worst(s: dict) -> str:
     """The largest saturation of a flight (``actuator_saturation_worst``): axis, time, the
     event it follows, the moment demanded and available."""
     w = s.get("actuator_saturation_worst")
     if not w:
         return "-"
-    before = [e for e in s.get("events", []) if e["time_s"] <= w["time_s"] + 1e-9]
-    after = ""
-    if before:
-        e = before[-1]
-        after = f", {w['time_s'] - e['time_s']:.1f} s after {e['name'].replace('_', ' ')}"
+    after = _after(s, w["time_s"])
     return (
         f"{AXIS[w['axis']]} at {w['time_s']:.1f} s (stage {w['stage']}{after}): "
         f"{abs(w['demanded_N_m']):.0f} N m asked, {abs(w['available_N_m']):.0f} there"
@@ -479,7 +488,12 @@ def gnc_loop() -> dict[str, str]:
     cmp_rows = [_flight_row("the file as shipped (actuators)", s)]
     for option in list(VARIANTS)[:3]:
         cmp_rows.append(_flight_row(option, _variant(SEED, option)))
-    out["gnc_ideal_vs_actuators.md"] = table(HEAD, cmp_rows) + _note(
+    ideal = _variant(SEED, list(VARIANTS)[1])
+    t_m = ideal["max_control_moment_time_s"]
+    text = (f"In the ideal-loop tuning the ideal torque's largest control moment is "
+            f"{ideal['max_control_moment_N_m'] / 1e3:.3g} kN m, at {t_m:.1f} s"
+            f"{_after(ideal, t_m)}.\n\n")  # fmt: skip
+    out["gnc_ideal_vs_actuators.md"] = table(HEAD, cmp_rows) + "\n" + text + _note(
         "gnc_loop", f"{SEED} flown by `hylaunch.cases.launcher.fly_launcher` as shipped and with "
         "the one option of the row changed")  # fmt: skip
     return out
