@@ -87,8 +87,9 @@ def reference_path(know, env, plan, law, x0, rail):
     """The stage-1 reference flight-path angle vs altitude
     (:class:`~hylaunch.gnc.guidance.ReferencePath`): the flight software's vehicle
     ``know`` flown by the flight software on the open-loop stage-1 program ``law`` in calm
-    air, with the true state, from the pad state ``x0`` to its burnout: the ascent the
-    program gives the nominal vehicle (pre-flight trajectory design, not a measurement).
+    air, with the true state, from the pad position of ``x0`` with its own mass and lift-off
+    time to its burnout: the ascent the program gives the nominal vehicle (pre-flight
+    trajectory design, not a measurement).
     Its phase is not reported to the status observers."""
     from hylaunch.earth.wind import ConstantWind
     from hylaunch.mission import phases
@@ -98,6 +99,9 @@ def reference_path(know, env, plan, law, x0, rail):
     run = _Runner(know, calm, replace(plan, gnc=gnc))
     run.fsw, run.knowledge = FlightSoftware(gnc, calm), know
     cfg = know.configurations[0]
+    x0 = np.array(x0)
+    x0[13] = cfg.initial_mass_kg  # the known vehicle's mass and lift-off, not the plant's
+    law = replace(law, t_ref_s=liftoff_time(cfg, calm, plan.alt_m) or 0.0)
     evs = [time_event(cfg.motor_end_time_s, "stage1_burnout", True)]
     spec = PhaseSpec("program", None, True, 0.0, 0.0, law=law)
     observers = list(phases.PHASE_OBSERVERS)
