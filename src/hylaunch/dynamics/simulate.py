@@ -411,7 +411,7 @@ def simulate(
 
 def _check_finite(f: np.ndarray, msg: str, t: float, fail) -> None:
     """Raise ``fail(msg, state name, t)`` if the derivative ``f`` has a non-finite component."""
-    if not math.isfinite(float(np.sum(f))) and not np.all(np.isfinite(f)):
+    if not math.isfinite(sum(f.tolist())) and not np.all(np.isfinite(f)):
         bad = np.flatnonzero(~np.isfinite(f))
         name = STATE_NAMES[int(bad[0])] if bad.size else "derivative"
         raise fail(msg, name, t)

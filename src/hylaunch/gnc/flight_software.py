@@ -273,6 +273,7 @@ class FlightSoftware(GuidanceTick, AutopilotTick, TickLog):
         self.t_cutoff_s = FAR
         self.last_act = NO_ACTUATION
         self.log: list[tuple] = []  # one row per autopilot tick (see :meth:`history`)
+        self.log_mode: list[str] = []  # the phase kind of each row
         self.act_t: list[float] = []  # tick times and held commands (post-run samples)
         self.act_cmds: list[ActuatorCommand] = []
         self.peg_log: list = []  # PegSolution per PEG cycle
@@ -358,10 +359,8 @@ class FlightSoftware(GuidanceTick, AutopilotTick, TickLog):
 
     def _nav_state(self, commands, x) -> np.ndarray:
         nav = commands["nav"]
-        y = np.empty(14)
-        y[0:3], y[3:6], y[6:10], y[10:13] = nav.r_I, nav.v_I, nav.q_BI, nav.omega_B
-        y[13] = x.item(13)  # mass: the plant's (no mass estimator)
-        return y
+        # mass: the plant's (no mass estimator)
+        return np.array((*nav.r_I, *nav.v_I, *nav.q_BI, *nav.omega_B, x.item(13)), dtype=float)
 
 
 __all__ = ["FlightSoftware", "GncParams", "PhaseSpec", "StageHardware"]

@@ -33,7 +33,8 @@ class TickLog:
     )  # fmt: skip
 
     def _log_tick(self, t, cfg, sp, deltas, new_cmd, al, m_cmd, err, on, thr0, ull, fc, empty):
-        """Append the autopilot tick's row (:attr:`COLUMNS`, SI and radians) to ``log``;
+        """Append the autopilot tick's row (:attr:`COLUMNS`, SI and radians) to ``log``,
+        its phase kind (the ``mode`` column) to ``log_mode``;
         ``sat_*`` flags an axis whose moment fell short of the demand or whose vane
         command was clipped to its stop or rate limit (the RCS making up the rest)."""
         sol = self.peg_sol if sp.kind == "peg" else None
@@ -46,8 +47,9 @@ class TickLog:
                 self._cut_log = hit
             cut = hit[1]
         sat, clip, sv = al.saturated, al.clipped, self.servo
+        self.log_mode.append(sp.kind)
         self.log.append((
-            t, cfg.stage or 0, sp.kind, *deltas[0], *new_cmd,
+            t, cfg.stage or 0, *deltas[0], *new_cmd,
             sv[0][1], sv[1][1], sv[2][1], sv[3][1],
             sat[0] or clip[0], sat[1] or clip[1], sat[2] or clip[2], *m_cmd,
             *al.achieved_N_m, *al.available_N_m, *err, *on, self.rcs_used_kg, thr0,
@@ -66,10 +68,15 @@ class TickLog:
         name says so, SI otherwise); ``mode`` is the phase kind."""
         if not self.log:
             return {k: np.zeros(0) for k in self.COLUMNS}
-        cols = list(zip(*self.log, strict=True))
+        rows = np.array(self.log, dtype=float)  # every column but the mode, one per row
         out = {}
-        for k, c in zip(self.COLUMNS, cols, strict=True):
-            a = np.array(c, dtype=object if k == "mode" else float)
+        j = 0
+        for k in self.COLUMNS:
+            if k == "mode":
+                out[k] = np.array(self.log_mode, dtype=object)
+                continue
+            a = rows[:, j].copy()
+            j += 1
             if k.startswith(("vane", "attitude_error")):
                 a = np.degrees(a)
             out[k] = a

@@ -283,8 +283,18 @@ def _command_arrays(commands: Mapping[str, Any], hardware: bool, rail):
     c[lk.C_UP], c[lk.C_UN] = act.ullage_prev_N, act.ullage_new_N
     c[lk.C_TH0], c[lk.C_TH1] = act.throttle
     c[lk.C_PER] = act.period_s
-    tau = np.array(act.tau_s, dtype=float)
-    dl = np.array(act.delta_rad, dtype=float)
-    if dl.shape != (tau.shape[0], 4):
-        return None
+    global _LAST_ACT
+    hit = _LAST_ACT
+    if hit[0] is act:  # the same held command under a new mapping (a guidance tick)
+        tau, dl = hit[1], hit[2]
+    else:
+        tau = np.array(act.tau_s, dtype=float)
+        dl = np.array(act.delta_rad, dtype=float)
+        if dl.shape != (tau.shape[0], 4):
+            return None
+        _LAST_ACT = (act, tau, dl)
     return np.array(c, dtype=float), tau, dl
+
+
+#: the vane arrays of the last held command converted (it outlives several mappings)
+_LAST_ACT: tuple = (None, None, None)
