@@ -2,8 +2,8 @@
 sizing, robustness, thermochemistry and aerodynamics pages: each returns {snippet file
 name: Markdown}, written to ``docs/gen/`` by tools/docs_numbers.py with what produced it
 underneath. ``RESULTS_FAST`` are checked by the fast docs test; ``RESULTS`` (flights,
-campaigns, statistical checks) by ``python tools/docs_numbers.py`` only; ``RESULTS_BENCH``
-are timings, written by ``--bench`` and never compared."""
+campaigns, statistical checks) by ``python tools/docs_numbers.py`` only; their timings are
+in the ``--bench`` group of tools/docs_studies.py."""
 
 from __future__ import annotations
 
@@ -246,8 +246,9 @@ def _check_format(shipped: Path, fresh: Path) -> None:
 
     a = _shape(tomllib.loads((shipped / "summary.toml").read_text()))
     b = _shape(tomllib.loads((fresh / "summary.toml").read_text()))
-    a.pop("flight_6dof", None)
-    b.pop("flight_6dof", None)
+    for t in ("flight_6dof", "optimum_3dof", "guidance"):  # written with the calibrations
+        a.pop(t, None)
+        b.pop(t, None)
     if a != b:
         raise RuntimeError(f"{shipped}/summary.toml is not in the current output format of "
                            "hylaunch size; rerun the command that wrote it")  # fmt: skip
@@ -296,11 +297,14 @@ def _result_text(s: dict) -> str:
             + " / ".join(f"{v:.2f}" for v in loss["gravity_m_s2"])
             + f" m/s^2, L_0 {loss['other_m_s']:.0f} m/s, p_a,eff "
             f"{loss['stage1_p_amb_eff_Pa'] / 1e3:.1f} kPa.")  # fmt: skip
-    f = s.get("flight_6dof")
+    o, f = s.get("optimum_3dof"), s.get("flight_6dof")
+    if o:
+        text += (f" Its optimal ascent (3-DOF, {o['status']}, after {o['calibrations']} "
+                 f"calibrations): margin {o['margin_m_s']:+.0f} m/s "
+                 f"({o['propellant_left_kg']:.2f} kg of propellant left).")  # fmt: skip
     if f:
         viol = f"; violations: {f['violations']}" if f["violations"] else ""
-        text += (f" The last of its {f['checks']} 6-DOF checks ({f['tuning_flights']} tuning "
-                 f"flights, control `{f['control']}`): "
+        text += (f" Its steering flown in 6-DOF (control `{f['control']}`): "
                  f"{'mission achieved' if f['mission_achieved'] else 'mission not achieved'}, "
                  f"{f['perigee_km']:.1f} x {f['apogee_km']:.1f} km, margin "
                  f"{f['margin_m_s']:+.0f} m/s{viol}.")  # fmt: skip
@@ -457,6 +461,30 @@ def nav_alignment() -> dict[str, str]:
     return {"nav_alignment.md": _nav_script("--alignment")}
 
 
+def nav_coning() -> dict[str, str]:
+    """Raw and two-sample-compensated gyro increments under 5 Hz, 2 deg coning (the motion
+    of tests/test_nav_ins.py::test_coning_needs_compensation_from_raw_increments), beside
+    the bounds the test asserts."""
+    sys.path.insert(0, str(ROOT / "tests"))
+    import test_nav_ins as ti
+
+    raw, _ = ti._coning_error(200.0, False)
+    comp, _ = ti._coning_error(200.0, True)
+    comp2, _ = ti._coning_error(400.0, True)
+    rows = [
+        ["attitude error after 2 s, raw increments at 200 Hz", f"{raw:.2g} rad", "-"],
+        ["the same, two-sample coning compensation", f"{comp:.2g} rad (raw / compensated "
+         f"{raw / comp:.0f})", "raw / compensated > 100"],
+        ["compensated, 200 Hz over 400 Hz (fourth order: 16)", f"{comp / comp2:.1f}",
+         "16 within 20 %"],
+    ]  # fmt: skip
+    text = table(["coning, 5 Hz, 2 deg half-angle", "value", "test bound"], rows)
+    text += ("<small>Produced by tools/docs_numbers.py (nav_coning): the motion of "
+             "tests/test_nav_ins.py::test_coning_needs_compensation_from_raw_increments"
+             ".</small>\n")  # fmt: skip
+    return {"nav_coning.md": text}
+
+
 def nav_inloop() -> dict[str, str]:
     """40 s of the Table-1 stage-1 burn flown by the flight software on the HG1700 INS/EKF
     with a space GPS (the segment of
@@ -551,21 +579,6 @@ def nav_transfer() -> dict[str, str]:
     return {"nav_transfer.md": text}
 
 
-def bench_navigation() -> dict[str, str]:
-    """CPU time of the navigation components per simulated second, timed."""
-    from docs_studies import _bench
-
-    return {"bench_navigation.md": _bench("bench_navigation.py")}
-
-
-def bench_nav_loop() -> dict[str, str]:
-    """CPU time of a Table-1 flight with the navigation in the loop, timed."""
-    from docs_studies import _bench
-
-    return {"bench_nav_loop.md": _bench("bench_nav_loop.py", "--configs", "hg1700:gps",
-                                        "hg1700:gps:biases")}  # fmt: skip
-
-
 # ----------------------------------------------------------------------------- registries
 
 RESULTS_FAST: dict[str, Callable[[], dict[str, str]]] = {
@@ -581,23 +594,9 @@ RESULTS: dict[str, Callable[[], dict[str, str]]] = {
     "sizing_trade": sizing_trade,
     "sizing_optimum": sizing_optimum,
     "nav_ins_numbers": nav_ins_numbers,
+    "nav_coning": nav_coning,
     "nav_alignment": nav_alignment,
     "nav_inloop": nav_inloop,
     "nav_table": nav_table,
     "nav_transfer": nav_transfer,
-}
-
-
-def bench_sizing() -> dict[str, str]:
-    """One sizing of the 400 km mission without the 6-DOF checks, timed."""
-    from docs_studies import _bench
-
-    return {"bench_sizing.md": _bench("bench_sizing.py")}
-
-
-#: timings (``--bench``): written on the machine that runs them, never compared
-RESULTS_BENCH: dict[str, Callable[[], dict[str, str]]] = {
-    "bench_sizing": bench_sizing,
-    "bench_navigation": bench_navigation,
-    "bench_nav_loop": bench_nav_loop,
 }

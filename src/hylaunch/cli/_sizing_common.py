@@ -52,5 +52,20 @@ def read_losses(path: Path):
         tuple(float(v) for v in g),
         float(t["other_m_s"]),
         float(t["stage1_p_amb_eff_Pa"]),
-        f"6-DOF flight of {path.parent.name or path.name}",
+        f"{t.get('calibrated_on', 'calibration')} of {path.parent.name or path.name}",
     )
+
+
+def read_guidance(path: Path) -> dict | None:
+    """The ascent program of a previous sizing: the ``[guidance]`` table its summary.toml
+    records, else that of the single ``*_launcher.toml`` beside it; None without one."""
+    from hylaunch.io.config import read_toml
+
+    g = read_toml(path, "--losses").get("guidance")
+    if isinstance(g, dict):
+        return g
+    files = sorted(Path(path).parent.glob("*_launcher.toml"))
+    if len(files) != 1:
+        return None
+    g = read_toml(files[0], "--losses").get("guidance")
+    return g if isinstance(g, dict) else None

@@ -15,7 +15,7 @@ from typing import Annotated
 
 import typer
 
-from hylaunch.cli._sizing_common import check_out, read_losses, read_start
+from hylaunch.cli._sizing_common import check_out, read_guidance, read_losses, read_start
 from hylaunch.cli.options import Json, OutDir
 from hylaunch.errors import InputError
 
@@ -27,7 +27,8 @@ def size(
         bool,
         typer.Option(
             "--fly/--no-fly",
-            help="fly the design in 6-DOF (tuned program) and recalibrate the ascent losses",
+            help="optimise the design's ascent (3-DOF collocation), recalibrate the ascent "
+            "losses on it and fly its steering in 6-DOF",
         ),
     ] = True,
     prefix: Annotated[
@@ -43,8 +44,9 @@ def size(
         typer.Option(
             "--losses",
             metavar="FILE",
-            help="summary.toml of a previous hylaunch size: start from its design and its "
-            "calibrated ascent losses (default: the file's starts, built-in losses)",
+            help="summary.toml of a previous hylaunch size: start from its design, its "
+            "calibrated ascent losses and its ascent program (default: the file's starts, "
+            "built-in losses, the template's program)",
         ),
     ] = None,
     as_json: Json = False,
@@ -60,13 +62,14 @@ def size(
         raise InputError(f"--prefix {prefix!r}: need letters, digits, '_' or '-'")
     check_out(out)
     m = load_sizing_mission(mission)
-    start_losses = None
+    start_losses = guidance = None
     if losses is not None:
         from hylaunch.io.config import check_file
 
         check_file(losses, "--losses")
         start_losses = read_losses(losses)
         start = read_start(losses)
+        guidance = read_guidance(losses)
         if start is not None and len(start) == len(m.stages):
             m = m.with_start(start)
         if len(start_losses.gravity_m_s2) != len(m.stages):
@@ -80,7 +83,8 @@ def size(
         f"{len(m.variables())} design variables"
     )
     with tempfile.TemporaryDirectory(prefix="hylaunch-size-") as work:
-        res = size_vehicle(m, Path(work), log=log, fly=fly, prefix=prefix, losses=start_losses)
+        res = size_vehicle(m, Path(work), log=log, fly=fly, prefix=prefix, losses=start_losses,
+                           guidance=guidance)  # fmt: skip
     files = write_outputs(res, out, prefix)
     doc = summary_dict(res)
     ok = res.feasible and (not res.checks or res.checks[-1].achieved)
@@ -110,10 +114,20 @@ def size(
                     else ""
                 )
             )
+        if "optimum_3dof" in doc:
+            o = doc["optimum_3dof"]
+            typer.echo(
+                f"optimal ascent (3-DOF, {o['status']}): margin {o['margin_m_s']:+.0f} m/s "
+                f"({o['propellant_left_kg']:.2f} kg left) after {o['calibrations']} "
+                "calibrations"
+                + (f", payload changed {o['payload_change_kg']:+.2f} kg" if o["payload_change_kg"]
+                   else "")
+            )  # fmt: skip
         if "flight_6dof" in doc:
             f = doc["flight_6dof"]
             typer.echo(
-                f"6-DOF ({f['control']} loop, tuned program): margin {f['margin_m_s']:+.0f} m/s, "
+                f"6-DOF ({f['control']} loop, optimal steering): margin "
+                f"{f['margin_m_s']:+.0f} m/s, "
                 f"{f['perigee_km']:.1f} x {f['apogee_km']:.1f} km, "
                 f"{'orbit reached' if f['mission_achieved'] else 'orbit NOT reached'}"
                 + (f"; violations: {f['violations']}" if f["violations"] else "")

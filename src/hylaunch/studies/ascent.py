@@ -69,6 +69,11 @@ def ascent_margin(stack, env, plan: MissionPlan):
         res = fly_mission(stack, env, plan)
     except SimulationError:
         return -1.0e4, None
+    return result_margin(res, env, plan), res
+
+
+def result_margin(res, env, plan: MissionPlan) -> float:
+    """The delta-v margin [m/s] (module docstring) of a flown MissionResult ``res``."""
     x = res.insertion_state
     gm = env.planet.gm_m3_s2
     r, v = x[0:3], x[3:6]
@@ -94,7 +99,7 @@ def ascent_margin(stack, env, plan: MissionPlan):
         w_h = float(np.linalg.norm(w))
         dv_circ = math.hypot(math.sqrt(gm / rn) - w_h, v_up)
         miss = abs(target - rn)
-    return dv_left - dv_circ - K_APOAPSIS * miss, res
+    return dv_left - dv_circ - K_APOAPSIS * miss
 
 
 def _with_params(plan: MissionPlan, p) -> MissionPlan:

@@ -116,6 +116,11 @@ def _sample(result, conf: int, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return x, bx
 
 
+#: guessed fairing jettison after the start of its burn phase [s] when the 6-DOF flight of
+#: the guess drops the fairing outside that burn (a guess only: the time is free)
+FAIRING_GUESS_S = 5.0
+
+
 def guess_from_flight(
     case, flight, segs, kick_rad: float, n: int = 41, times: dict | None = None
 ) -> list[PhaseGuess]:
@@ -134,6 +139,11 @@ def guess_from_flight(
         b = s.tf
         if s.name.endswith("_burn_fairing"):
             b = t_jet
+            end = t_cut if s.stage == k_last and t_cut is not None else math.inf
+            if a is not None and (b is None or not a < b < end):
+                # the 6-DOF flight dropped the fairing outside this burn (or never): guess
+                # the jettison early in it; the optimiser moves it
+                b = t_jet = a + FAIRING_GUESS_S
         if s.name == f"s{s.stage}_burn" and s.t0 is None:
             a = t_jet
         if s.stage == k_last and s.name == f"s{k_last}_burn" and b is None:

@@ -104,8 +104,9 @@ class SizingSpec(Schema):
     outer_iterations: int = Field(8, ge=1, le=30)
     tolerance: float = Field(0.003, gt=0.0, le=0.2)  # relative lift-off mass change
     trust_region: float = Field(0.3, gt=0.01, le=1.0)  # relative step of each variable
-    fly_checks: int = Field(2, ge=0, le=6)  # 6-DOF recalibrations of the loss model
-    tune_flights: int = Field(60, ge=10, le=400)  # Nelder-Mead flights per program tune
+    fly_checks: int = Field(2, ge=0, le=6)  # loss calibrations on the optimal ascent
+    optimum_mesh: int = Field(12, ge=4, le=60)  # collocation intervals per burn phase
+    optimum_max_iter: int = Field(300, ge=20, le=5000)  # IPOPT iterations per optimum
 
 
 class SizingFile(Schema):

@@ -1,5 +1,5 @@
 """Outputs of a sizing: summary TOML and CSV, the convergence and mass-breakdown plots, and
-the final launcher file (with its tuned ascent program) and motor files."""
+the final launcher file (flying its optimal ascent's steering) and motor files."""
 
 from __future__ import annotations
 
@@ -76,16 +76,27 @@ def summary_dict(res) -> dict:
     }
     if res.checks:
         c = res.checks[-1]
+        out["optimum_3dof"] = {
+            "margin_m_s": c.optimum_margin_m_s,
+            "propellant_left_kg": c.optimum_margin_kg,
+            "payload_change_kg": c.payload_delta_kg,
+            "status": c.optimum_status,
+            "iterations": c.optimum_iterations,
+            "calibrations": len(res.checks),
+            "history_liftoff_kg": [k.liftoff_kg for k in res.checks],
+            "history_margin_m_s": [k.optimum_margin_m_s for k in res.checks],
+        }
         out["flight_6dof"] = {
             "control": str(c.summary.get("control", "")),
             "margin_m_s": c.margin_m_s,
             "mission_achieved": c.achieved,
             "perigee_km": c.summary.get("perigee_km", float("nan")),
             "apogee_km": c.summary.get("apogee_km", float("nan")),
+            "insertion_mass_kg": c.summary.get("insertion_mass_kg", float("nan")),
             "violations": ", ".join(c.violations),
-            "tuning_flights": c.flights,
-            "checks": len(res.checks),
         }
+    if res.guidance:
+        out["guidance"] = res.guidance
     out["reference"] = [
         {"launcher": n, "liftoff_kg": mk, "payload_leo_kg": p, "source": s}
         for n, mk, p, s in REFERENCE_LAUNCHERS
@@ -149,9 +160,7 @@ def plot(res, path: Path) -> Path:
 
 def write_outputs(res, out: Path, prefix: str = "sized") -> dict[str, Path]:
     """Write summary.toml, iterations.csv, sizing.png, and the final launcher
-    ``<prefix>_launcher.toml`` (with the tuned program) and its ``motors/`` into ``out``."""
-    from hylaunch.studies.ascent import set_guidance
-
+    ``<prefix>_launcher.toml`` (with the optimal steering) and its ``motors/`` into ``out``."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     files: dict[str, Path] = {}
@@ -162,11 +171,9 @@ def write_outputs(res, out: Path, prefix: str = "sized") -> dict[str, Path]:
     if res.values:
         from hylaunch.studies.sizing.vehicle import build_vehicle
 
-        _, path, _ = build_vehicle(res.mission, res.values, out, prefix, unique=False)
-        text = path.read_text()
-        if res.guidance_params:
-            text = set_guidance(text, res.guidance_params)
-        path.write_text(text)
+        _, path, _ = build_vehicle(
+            res.mission, res.values, out, prefix, unique=False, guidance=res.guidance
+        )
         files["launcher"] = path
         files["motors"] = out / "motors"
     return files

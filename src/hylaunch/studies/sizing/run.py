@@ -6,9 +6,11 @@
    propellant and Isp ratios (:class:`~hylaunch.studies.sizing.model.Linearisation`).
 2. One SLSQP solve of the smooth model inside a trust region gives x_{i+1}.
 3. Stop when the built vehicle's lift-off mass changes by less than the tolerance and the
-   model's margin at the built point is met; then fly it in 6-DOF (the ascent program tuned
-   by :func:`hylaunch.studies.ascent.tune_ascent`), recalibrate the loss model on that flight
-   (:func:`calibrate_losses`) and repeat, up to ``fly_checks`` times.
+   model's margin at the built point is met; then optimise its ascent (3-DOF direct
+   collocation, IPOPT) and fly the optimal steering in 6-DOF
+   (:func:`~hylaunch.studies.sizing.optimum.optimum_check`), recalibrate the loss model on
+   the optimum and repeat, up to ``fly_checks`` times, until the optimum's margin is the
+   reserve within :data:`CHECK_TOL_M_S`.
 
 This is sequential approximate optimisation with a trust region (a linear model of the dry
 masses re-built at every iterate; e.g. Haftka & Gurdal, *Elements of Structural
@@ -18,10 +20,9 @@ differences SLSQP takes on it.
 
 from __future__ import annotations
 
-import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -34,9 +35,14 @@ from hylaunch.studies.sizing.model import (
     circular_speed_m_s,
     default_losses,
 )
-from hylaunch.studies.sizing.vehicle import ATM, RealPoint, build_vehicle, real_point
+from hylaunch.studies.sizing.optimum import FlightCheck, optimum_check
+from hylaunch.studies.sizing.vehicle import RealPoint, build_vehicle, real_point
 
 FD_STEP = 0.03  # forward-difference step of the dry-mass Jacobian, relative to each variable
+#: the optimal ascent's margin must be the reserve within this [m/s] for the calibration to
+#: be closed: at the last stage's burnout 10 m/s is 0.3 % of its mass (m_f (1 - exp(-dv / c)),
+#: c about 3.3 km/s for the hybrids), a few percent of a 10 kg payload
+CHECK_TOL_M_S = 10.0
 
 
 @dataclass
@@ -50,19 +56,6 @@ class Iterate:
     next_liftoff_model_kg: float
     losses: str
     slsqp: str
-
-
-@dataclass
-class FlightCheck:
-    """A 6-DOF flight of a built design with its tuned program."""
-
-    liftoff_kg: float
-    margin_m_s: float
-    achieved: bool
-    violations: list
-    flights: int
-    params: list
-    summary: dict
 
 
 @dataclass
@@ -84,7 +77,8 @@ class SizingResult:
     launcher_path: Path | None = None
     motor_paths: list = field(default_factory=list)
     designs: list = field(default_factory=list)
-    guidance_params: list | None = None
+    guidance: dict | None = None
+    calibrated: bool = False
 
 
 def build_point(mission, x: np.ndarray, work: Path, prefix: str):
@@ -130,11 +124,31 @@ def violation(model: SizingModel, x: np.ndarray) -> float:
     return max(0.0, -e["margin_m_s"]) + 100.0 * float(np.sum(np.maximum(0.0, -c[1:])))
 
 
-def acceptable(m_old: float, v_old: float, m_new: float, v_new: float) -> bool:
+def acceptable(m_old: float, v_old: float, m_new: float, v_new: float,
+               v_cap: float = 5.0) -> bool:  # fmt: skip
     """Filter acceptance of a step (Fletcher & Leyffer, Math. Program. 91, 2002, in its
     simplest two-entry form): the violation falls by 10 % (and 1 m/s), or the lift-off
-    mass falls with the violation below max(v_old, 5 m/s)."""
-    return v_new < 0.9 * v_old - 1.0 or (v_new <= max(v_old, 5.0) and m_new < m_old)
+    mass falls with the violation below max(v_old, v_cap) (the filter's upper bound on
+    the violation, [m/s])."""
+    return v_new < 0.9 * v_old - 1.0 or (v_new <= max(v_old, v_cap) and m_new < m_old)
+
+
+def violation_cap(reserve_m_s: float) -> float:
+    """The filter's violation bound [m/s]: half the reserve (at least 5 m/s), so that an
+    accepted iterate short of its margin still keeps half the reserve at insertion in the
+    model; the next step restores the margin from there."""
+    return max(5.0, 0.5 * reserve_m_s)
+
+
+def at_bounds(vars_, x: np.ndarray, rel: float = 1e-3) -> list[str]:
+    """The variables of ``x`` on one of their bounds (within ``rel`` of the range), as
+    'stage-k name min|max': where the design wants to go beyond the file's ranges."""
+    out = []
+    for v, xi in zip(vars_, x, strict=True):
+        tol = rel * (v.upper - v.lower)
+        if xi <= v.lower + tol or xi >= v.upper - tol:
+            out.append(f"stage-{v.stage + 1} {v.name} {'min' if xi <= v.lower + tol else 'max'}")
+    return out
 
 
 def _dummy_lin(mission, x):
@@ -143,82 +157,9 @@ def _dummy_lin(mission, x):
                          0.0, n)  # fmt: skip
 
 
-def gravity_integrals(result, n_stages: int) -> np.ndarray:
-    """int g sin(gamma) dt [m/s] over each stage's burning phases of a flown mission
-    (g = mu / r^2, gamma the inertial flight-path angle)."""
-    from hylaunch.earth.constants import WGS84
-
-    out = np.zeros(n_stages)
-    for ph in result.phases:
-        if not ph.name.startswith("stage"):
-            continue
-        k = int(ph.name.removeprefix("stage")) - 1
-        tr = ph.traj
-        r, v = np.asarray(tr.r_I), np.asarray(tr.v_I)
-        rn = np.linalg.norm(r, axis=1)
-        sin_g = np.sum(r * v, axis=1) / (rn * np.maximum(np.linalg.norm(v, axis=1), 1e-9))
-        out[k] += float(np.trapezoid(WGS84.gm_m3_s2 / rn**2 * sin_g, np.asarray(tr.t_s)))
-    return out
-
-
-def calibrate_losses(model: SizingModel, x, real: RealPoint, result, margin_m_s) -> LossModel:
-    """The :class:`LossModel` that makes the model's margin at ``x`` equal the flown one:
-    g_k from the flight's gravity integrals over the motor burn times, p_a,eff from its
-    back-pressure loss, L_0 the rest."""
-    n = len(real.burn_s)
-    g = gravity_integrals(result.result, n) / np.array(real.burn_s)
-    s = result.summary
-    e = model.evaluate(x)
-    from hylaunch.studies.sizing.vehicle import exit_area_per_flow
-
-    ae = exit_area_per_flow(model.mission.stages[0], model.values(x)[0])
-    p_eff = float(s.get("dv_pressure_loss_m_s", 0.0)) / (
-        ae * math.log(e["m0_kg"][0] / e["m1_kg"][0])
-    )
-    # the flight's pressure loss counts every stage and transient; a mean ambient pressure
-    # on stage 1 above sea level is not physical: clamp it (L_0 takes the rest)
-    p_eff = min(max(p_eff, 0.0), ATM)
-    trial = SizingModel(model.mission, model.lin, LossModel(tuple(g), 0.0, p_eff), model.v_circ)
-    e = trial.evaluate(x)
-    reserve = model.mission.spec.sizing.reserve_m_s
-    other = e["margin_m_s"] + reserve - margin_m_s  # margin with L_0 = 0 minus the flown one
-    return LossModel(tuple(float(v) for v in g), float(other), p_eff, "6-DOF flight")
-
-
-def fly_check(case, tune_flights: int, x0_params=None, log=None) -> tuple[FlightCheck, object]:
-    """Tune the ascent program of a built vehicle in 6-DOF
-    (:func:`hylaunch.studies.sizing.tune.tune_program`) and fly it; the margin is that of
-    the best flight meeting the acceptance criteria (a violated one: min(margin, 0) minus its
-    penalty, as :func:`hylaunch.studies.variant.evaluate`)."""
-    from hylaunch.analysis.constraints import flight_constraints
-    from hylaunch.cases.launcher import fly_launcher
-    from hylaunch.studies.sizing.tune import tune_program
-
-    plan, margin, res, nfl, params = tune_program(case, tune_flights, x0_params, log)
-    case2 = replace(case, plan=plan)
-    flight = fly_launcher(case2)
-    viol = []
-    if res is not None and not res.aborted:
-        crit = flight_constraints(res, case.environment, case.stack)
-        viol = list(crit["constraint_violations"])
-        if viol:
-            margin = min(margin, 0.0) - crit["constraint_penalty_m_s"]
-    s = flight.summary
-    chk = FlightCheck(
-        liftoff_kg=float(case.stack.liftoff_mass_kg),
-        margin_m_s=float(margin),
-        achieved=bool(s.get("mission_achieved")) and not viol and margin >= 0,
-        violations=viol,
-        flights=nfl,
-        params=[float(p) for p in params],
-        summary={k: v for k, v in s.items() if isinstance(v, int | float | str | bool)},
-    )
-    return chk, flight
-
-
 def size_vehicle(mission, work: Path, log: Callable[[str], None] | None = None,
                  fly: bool = True, losses: LossModel | None = None,
-                 prefix: str = "sized") -> SizingResult:  # fmt: skip
+                 prefix: str = "sized", guidance: dict | None = None) -> SizingResult:  # fmt: skip
     """Size the mission's vehicle for minimum lift-off mass (module docstring).
 
     Parameters
@@ -228,6 +169,8 @@ def size_vehicle(mission, work: Path, log: Callable[[str], None] | None = None,
         written there as ``<prefix>_launcher.toml`` and ``motors/<prefix>_stageN.toml``)
     log : progress lines; fly : recalibrate the losses on 6-DOF flights (``fly_checks``)
     losses : starting loss model (default :func:`default_losses`)
+    guidance : ``[guidance]`` table flown by the first guess flight of the optimal ascent
+        (e.g. a previous sizing's; default: the template's)
     """
     say = log or (lambda s: None)
     t0 = time.perf_counter()
@@ -241,20 +184,30 @@ def size_vehicle(mission, work: Path, log: Callable[[str], None] | None = None,
     v_circ = circular_speed_m_s(mission.spec.orbit.altitude_km * 1e3)
     res = SizingResult(mission, x, [], None, {}, losses)
     checks_left = sz.fly_checks if fly else 0
-    params = None
+    v_cap = violation_cap(sz.reserve_m_s)
     k = 0
     while True:
         converged = False
         res.reason = ""
         trust = sz.trust_region
         try:
-            case, path, designs, real = build_point(mission, x, work, prefix)
+            _, path, designs, real = build_point(mission, x, work, prefix)
             lin = linearise(mission, x, real, work)
         except (InputError, SimulationError) as exc:
             res.reason = f"the motor design fails at the start: {' '.join(str(exc).split())}"
             res.wall_s = time.perf_counter() - t0
             return res
         model = SizingModel(mission, lin, losses, v_circ)
+        if checks_left > 0 and not res.checks and losses.source == "default":
+            # the first calibration at the start design: the model's optimum with the
+            # built-in losses may not reach the orbit, which leaves no optimal ascent
+            say(f"optimal ascent of the start design (lift-off {real.liftoff_kg:.1f} kg) ...")
+            chk, cal = _check(mission, model, x, real, work, prefix, guidance, say)
+            res.checks.append(chk)
+            if cal is not None:
+                guidance, losses, res.losses = chk.guidance, cal, cal
+                model = SizingModel(mission, lin, losses, v_circ)
+                checks_left -= 1
         for _ in range(sz.outer_iterations):
             k += 1
             here = model.evaluate(x)
@@ -285,7 +238,7 @@ def size_vehicle(mission, work: Path, log: Callable[[str], None] | None = None,
                 )
                 break
             try:
-                c2, p2, d2, r2 = build_point(mission, x_new, work, prefix)
+                _, p2, d2, r2 = build_point(mission, x_new, work, prefix)
                 # the model at its own point needs no Jacobian: judge the step first
                 lin2 = linearise(mission, x_new, r2, work, jacobian=False)
                 m2 = SizingModel(mission, lin2, losses, v_circ)
@@ -295,14 +248,14 @@ def size_vehicle(mission, work: Path, log: Callable[[str], None] | None = None,
                 continue
             got = m2.evaluate(x_new)
             v_new = violation(m2, x_new)
-            if acceptable(here["liftoff_kg"], v_here, got["liftoff_kg"], v_new):
+            if acceptable(here["liftoff_kg"], v_here, got["liftoff_kg"], v_new, v_cap):
                 try:
                     m2 = SizingModel(mission, linearise(mission, x_new, r2, work), losses, v_circ)
                 except (InputError, SimulationError) as exc:
                     say(f"  step rejected: a difference step fails ({' '.join(str(exc).split())})")
                     trust *= 0.5
                     continue
-                x, case, path, designs, real, model = x_new, c2, p2, d2, r2, m2
+                x, path, designs, real, model = x_new, p2, d2, r2, m2
                 # radius from the agreement of the predicted and the built margin
                 if abs(got["margin_m_s"] - nxt["margin_m_s"]) < 50.0:
                     trust = min(1.5 * trust, 0.5)
@@ -322,34 +275,60 @@ def size_vehicle(mission, work: Path, log: Callable[[str], None] | None = None,
         res.feasible = not bad
         if bad and not res.reason:
             res.reason = "no feasible design found: " + "; ".join(bad)
+        if bad:
+            held = at_bounds(vars_, res.x)
+            if held:
+                res.reason += "; at their bounds: " + ", ".join(held)
         if not fly:
             break
-        say(f"flying the built design in 6-DOF (lift-off {res.real.liftoff_kg:.1f} kg) ...")
-        chk, flight = fly_check(case, sz.tune_flights, params, say)
-        params = chk.params
+        say(f"optimal ascent of the built design (lift-off {res.real.liftoff_kg:.1f} kg) ...")
+        chk, cal = _check(mission, model, res.x, res.real, work, prefix, guidance, say)
+        guidance = chk.guidance
         res.checks.append(chk)
-        say(
-            f"  6-DOF: margin {chk.margin_m_s:+.0f} m/s, orbit "
-            f"{chk.summary.get('perigee_km', 0):.0f} x {chk.summary.get('apogee_km', 0):.0f} km,"
-            f" violations: {chk.violations or 'none'}"
-        )
-        close = abs(chk.margin_m_s - sz.reserve_m_s) < 0.5 * sz.reserve_m_s + 10.0
-        if (close and chk.achieved) or checks_left <= 0:
+        close = chk.converged and abs(chk.optimum_margin_m_s - sz.reserve_m_s) < CHECK_TOL_M_S
+        res.calibrated = close
+        if close or checks_left <= 0 or cal is None:
+            if cal is None:
+                res.reason = (res.reason + "; " if res.reason else "") + (
+                    f"the optimal ascent did not converge ({chk.optimum_status})"
+                )
             break
         checks_left -= 1
-        losses = calibrate_losses(model, res.x, res.real, flight, chk.margin_m_s)
+        losses = cal
         res.losses = losses
-        say(
-            "  losses recalibrated: g sin(gamma) "
-            + " / ".join(f"{g:.2f}" for g in losses.gravity_m_s2)
-            + f" m/s^2, other {losses.other_m_s:.0f} m/s, stage-1 p_a,eff "
-            f"{losses.p_amb_eff_Pa / 1e3:.1f} kPa"
-        )
         x = res.x
     res.values = SizingModel(mission, res_lin(res), losses, v_circ).values(res.x)
     res.wall_s = time.perf_counter() - t0
-    res.guidance_params = params
+    res.guidance = guidance
+    if res.checks and not res.calibrated:
+        res.converged = False
+        c = res.checks[-1]
+        res.reason = (res.reason + "; " if res.reason else "") + (
+            f"the optimal ascent's margin {c.optimum_margin_m_s:+.0f} m/s is not within "
+            f"{CHECK_TOL_M_S:g} m/s of the {sz.reserve_m_s:g} m/s reserve after "
+            f"{len(res.checks)} calibrations"
+        )
     return res
+
+
+def _check(mission, model, x, real, work, prefix, guidance, say):
+    """:func:`~hylaunch.studies.sizing.optimum.optimum_check` with its progress line."""
+    chk, cal = optimum_check(mission, model, x, real, work, prefix, guidance, say)
+    say(
+        f"  3-DOF optimum: margin {chk.optimum_margin_m_s:+.0f} m/s "
+        f"({chk.optimum_margin_kg:.2f} kg left, {chk.optimum_status}); 6-DOF with its "
+        f"steering: margin {chk.margin_m_s:+.0f} m/s, orbit "
+        f"{chk.summary.get('perigee_km', 0):.0f} x {chk.summary.get('apogee_km', 0):.0f} km,"
+        f" violations: {chk.violations or 'none'}"
+    )
+    if cal is not None:
+        say(
+            "  losses calibrated: g sin(gamma) "
+            + " / ".join(f"{g:.2f}" for g in cal.gravity_m_s2)
+            + f" m/s^2, other {cal.other_m_s:.0f} m/s, stage-1 p_a,eff "
+            f"{cal.p_amb_eff_Pa / 1e3:.1f} kPa"
+        )
+    return chk, cal
 
 
 def res_lin(res: SizingResult):
@@ -357,12 +336,10 @@ def res_lin(res: SizingResult):
 
 
 __all__ = [
+    "CHECK_TOL_M_S",
     "FlightCheck",
     "Iterate",
     "SizingResult",
-    "calibrate_losses",
-    "fly_check",
-    "gravity_integrals",
     "linearise",
     "size_vehicle",
 ]

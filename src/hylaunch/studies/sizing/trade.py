@@ -3,8 +3,8 @@ stage on each fuel / oxidiser pair; lift-off mass, propellant cost per launch fr
 catalog's costs, storability and handling flags, a ranked table and a plot.
 
 Each pair is sized by :func:`hylaunch.studies.sizing.run.size_vehicle` (motors designed for
-that pair, complete mass model) with the ascent-loss model calibrated once, on the 6-DOF
-flight of the baseline mission's sized vehicle, and not flown again per pair (the losses
+that pair, complete mass model) with the ascent-loss model calibrated once, on the optimal
+ascent of the baseline mission's sized vehicle, and not re-optimised per pair (the losses
 depend on the trajectory shape far more than on the propellant); the O/F range of each
 hybrid stage is the file's scaled by the pair's stoichiometric O/F over the file's pair.
 By default each pair re-optimises the propellant loads and the hybrids' O/F, expansion
@@ -105,8 +105,10 @@ def propellant_cost(res) -> tuple[float, float, bool]:
 #: design variables re-optimised per pair by default (file keys); the others are held at
 #: the start (the baseline's optimum)
 TRADE_FREE = ("propellant_kg", "of", "expansion_ratio", "pc_bar")
-#: outer iterations per pair (the start is the baseline's optimum)
-TRADE_ITERATIONS = 4
+#: outer iterations per pair (the start is the baseline's optimum): the mission's own
+#: ``outer_iterations`` (8 by default) is the bound; a pair that needs more is reported
+#: with the constraint it misses and the variables held at their bounds
+TRADE_ITERATIONS = 12
 
 
 def trade(mission, pairs, work: Path, losses, log=None, start=None,

@@ -1,0 +1,127 @@
+"""The sizing's loss calibration on the optimal ascent (studies.sizing.optimum): the gravity
+and back-pressure integrals against closed forms on synthetic phases, the calibration's
+defining invariant (the calibrated model's margin equals the optimum's), and (slow) the
+whole check on the shipped 400 km design."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from hylaunch.studies.sizing import optimum as O
+from hylaunch.studies.sizing.mission import load_sizing_mission
+from hylaunch.studies.sizing.model import Linearisation, LossModel, SizingModel
+from hylaunch.units import G0
+
+ROOT = Path(__file__).resolve().parents[1]
+MU = 3.986004418e14  # [m^3/s^2]
+R0 = 6.378137e6  # [m]
+
+
+def _phase(stage, steering, t, r_I, v_I, alt=None, thrust=None, mass=None):
+    n = len(t)
+    x = np.zeros((n, 10))
+    x[:, 0:3], x[:, 3:6] = r_I, v_I
+    x[:, 6] = 100.0 if mass is None else mass
+    out = np.zeros((n, 9))
+    out[:, 0] = 0.0 if alt is None else alt
+    out[:, 5] = 1.0 if thrust is None else thrust
+    return SimpleNamespace(stage=stage, steering=steering, t_s=np.asarray(t), x=x, out=out)
+
+
+def test_gravity_integral_of_a_radial_climb_is_the_potential_difference():
+    """Closed form: a vertical climb at constant speed V from r0 to r1 has sin(gamma) = 1
+    and int mu / r^2 dt = (mu / V)(1 / r0 - 1 / r1). The coast phase between the burns
+    counts for no stage; the two phases of stage 2 add. Tolerance: the trapezoid on 2001
+    nodes of a 1/r^2 integrand, relative error below 1e-6."""
+    V = 2000.0
+    t = np.linspace(0.0, 100.0, 2001)
+    r = R0 + V * t
+    z = np.zeros_like(t)
+    up = np.column_stack([r, z, z])
+    vel = np.column_stack([np.full_like(t, V), z, z])
+    ph1 = _phase(1, "turn", t, up, vel)
+    coast = _phase(2, "coast", t, up, vel)
+    ph2a = _phase(2, "free", t[:1001], up[:1001], vel[:1001])
+    ph2b = _phase(2, "free", t[1000:], up[1000:], vel[1000:])
+    opt = SimpleNamespace(phases=(ph1, coast, ph2a, ph2b))
+    g = O.gravity_integrals(opt, 3, MU)
+    want = MU / V * (1.0 / r[0] - 1.0 / r[-1])
+    assert g[0] == pytest.approx(want, rel=1e-6)
+    assert g[1] == pytest.approx(want, rel=1e-6)
+    assert g[2] == 0.0
+
+
+def test_back_pressure_loss_at_constant_conditions():
+    """Closed form: at a constant altitude (ambient p) and mass m over T seconds of thrust
+    the loss int p A_e / m dt is p A_e T / m exactly; the nodes without thrust add nothing
+    and upper stages are not counted."""
+    t = np.linspace(0.0, 40.0, 81)
+    z = np.zeros((len(t), 3))
+    thrust = np.where(t <= 30.0, 5.0e4, 0.0)
+    p1 = _phase(1, "turn", t, z + R0, z, alt=np.full_like(t, 5.0e3), thrust=thrust)
+    p2 = _phase(2, "free", t, z + R0, z, alt=np.full_like(t, 5.0e3))
+    atm = SimpleNamespace(at=lambda h: SimpleNamespace(p_Pa=5.4e4))
+    got = O.back_pressure_loss(SimpleNamespace(phases=(p1, p2)), atm, 0.2)
+    # the trapezoid gives half an interval more at the thrust step (t = 30 to 30.5 s)
+    assert got == pytest.approx(5.4e4 * 0.2 * 30.25 / 100.0, rel=1e-12)
+
+
+HYBRID = """
+[[stage]]
+kind = "hybrid"
+fuel = "solid-methane"
+oxidizer = "lox"
+propellant_kg = {{ min = 10, max = 5000, start = {mp} }}
+burn_time_s = {tb}
+pc_bar = 30
+of = 3.2
+expansion_ratio = 12
+"""
+
+
+@pytest.mark.parametrize("payload_delta_kg", [0.0, -3.0])
+def test_calibrated_model_margin_equals_the_optimum(tmp_path, payload_delta_kg):
+    """Invariant (the calibration's definition): at the calibration point, the model with
+    the calibrated losses (and the payload the optimum was solved with) predicts the margin
+    of the optimum, dv = c ln(m_f / (m_f - m_left)) minus the reserve, to rounding; the
+    gravity terms are the integrals over the burn times."""
+    tpl = (ROOT / "examples" / "seed_launcher_400km.toml").as_posix()
+    text = (
+        f'kind = "sizing"\nname = "t"\nlauncher_template = "{tpl}"\n[payload]\nmass_kg = 10.0\n'
+        "[orbit]\naltitude_km = 400.0\ninclination_deg = 45.0\n[sizing]\nreserve_m_s = 50\n"
+        + "".join(HYBRID.format(mp=mp, tb=tb) for mp, tb in ((900, 80), (300, 100), (100, 120)))
+    )
+    (tmp_path / "m.toml").write_text(text)
+    m = load_sizing_mission(tmp_path / "m.toml")
+    x0 = np.array([v.start for v in m.variables()], float)
+    lin = Linearisation(x0, 0.15 * x0, 0.15 * np.eye(3), np.ones(3), np.ones(3), 10.0, 0.0, 3)
+    model = SizingModel(m, lin, LossModel((7.0, 3.0, 1.0), 450.0, 3e4), 7669.0)
+    e = model.evaluate(x0)
+    real = SimpleNamespace(burn_s=(80.0, 100.0, 120.0), isp_vac_s=tuple(e["isp_vac_s"]))
+    t = np.linspace(0.0, 50.0, 201)
+    z = np.zeros_like(t)
+    up = np.column_stack([R0 + 10.0 * t, z, z])
+    vel = np.column_stack([np.full_like(t, 10.0), z, z])
+    phases = tuple(
+        _phase(k, "free", t, up, vel, alt=np.full_like(t, 1e3), thrust=np.ones_like(t))
+        for k in (1, 2, 3)
+    )
+    opt = SimpleNamespace(phases=phases, final_mass_kg=40.0, margin_kg=2.0)
+    env = SimpleNamespace(
+        planet=SimpleNamespace(gm_m3_s2=MU),
+        atmosphere=SimpleNamespace(at=lambda h: SimpleNamespace(p_Pa=2.0e4)),
+    )
+    cal = O.calibrate(model, x0, real, opt, env, 0.05, payload_delta_kg)
+    lin2 = Linearisation(x0, lin.dry0, lin.jac, lin.expelled_ratio, lin.isp_ratio,
+                         10.0 + payload_delta_kg, 0.0, 3)  # fmt: skip
+    got = SizingModel(m, lin2, cal, 7669.0).evaluate(x0)["margin_m_s"]
+    dv = G0 * real.isp_vac_s[-1] * math.log(40.0 / 38.0)
+    assert got == pytest.approx(dv - 50.0, abs=1e-6)
+    g_int = O.gravity_integrals(opt, 3, MU)
+    assert np.allclose(cal.gravity_m_s2, g_int / np.array(real.burn_s), rtol=1e-12)
+    assert 0.0 <= cal.p_amb_eff_Pa <= 101_325.0
