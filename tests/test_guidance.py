@@ -195,6 +195,14 @@ def test_reference_path_from_samples_and_interpolation():
     assert math.degrees(g_back.gamma_rad[0]) > 90.0
     with pytest.raises(InputError, match="increase"):
         ReferencePath((0.0, 0.0), (1.0, 1.0))
+    # the thrust axis: its angle in the launch plane (a kick leads the velocity); none given:
+    # along the velocity
+    assert path.pitch(300.0) == path.gamma(300.0)
+    th = np.radians([90.0, 88.0, 93.0, 69.0])
+    body = [(math.cos(a) * math.cos(az), math.cos(a) * math.sin(az), -math.sin(a)) for a in th]
+    led = path_from_samples(alts, v_ned, az, body)
+    assert led.pitch(300.0) == pytest.approx(0.5 * (th[1] + th[3]), abs=TOL_ANGLE)
+    assert led.gamma(300.0) == pytest.approx(path.gamma(300.0), abs=TOL_ANGLE)
 
 
 def test_path_tracking_command_is_the_first_order_law():

@@ -212,45 +212,62 @@ def local_axes(t: float, lat: float, lon: float, azimuth: float, omega: float):
 
 @dataclass(frozen=True)
 class ReferencePath:
-    """The flight-path angle of a reference ascent vs altitude: gamma_E(h), the angle of the
-    Earth-relative velocity above the local horizontal in the launch plane (past 90 deg: tilted
-    back up-range) [rad], at strictly increasing geodetic altitudes ``alt_m`` [m]."""
+    """A reference ascent vs altitude: the flight-path angle gamma(h), the angle of the
+    Earth-relative velocity above the local horizontal in the launch plane (past 90 deg:
+    tilted back up-range) [rad], and the thrust axis's angle theta(h) in the same plane
+    [rad] (None: along the velocity), at strictly increasing geodetic altitudes ``alt_m`` [m]."""
 
     alt_m: tuple[float, ...]
     gamma_rad: tuple[float, ...]
+    pitch_rad: tuple[float, ...] | None = None
 
     def __post_init__(self) -> None:
-        if len(self.alt_m) != len(self.gamma_rad) or len(self.alt_m) < 2:
-            raise InputError("reference path: alt_m and gamma_rad need the same length >= 2")
+        n = len(self.alt_m)
+        if len(self.gamma_rad) != n or n < 2 or (self.pitch_rad is not None
+                                                 and len(self.pitch_rad) != n):  # fmt: skip
+            raise InputError("reference path: alt_m, gamma_rad (and pitch_rad) need the same "
+                             "length >= 2")  # fmt: skip
         if any(b <= a for a, b in zip(self.alt_m, self.alt_m[1:], strict=False)):
             raise InputError("reference path: alt_m must increase")
 
-    def gamma(self, alt_m: float) -> float | None:
-        """Reference flight-path angle at ``alt_m`` [rad] (linear interpolation; the first
-        value below the path, None above its end)."""
+    def _at(self, values, alt_m: float) -> float | None:
         hs = self.alt_m
         if alt_m > hs[-1]:
             return None
         if alt_m <= hs[0]:
-            return self.gamma_rad[0]
+            return values[0]
         k = bisect_right(hs, alt_m) - 1
         f = (alt_m - hs[k]) / (hs[k + 1] - hs[k])
-        return self.gamma_rad[k] + f * (self.gamma_rad[k + 1] - self.gamma_rad[k])
+        return values[k] + f * (values[k + 1] - values[k])
+
+    def gamma(self, alt_m: float) -> float | None:
+        """Reference flight-path angle at ``alt_m`` [rad] (linear interpolation; the first
+        value below the path, None above its end)."""
+        return self._at(self.gamma_rad, alt_m)
+
+    def pitch(self, alt_m: float) -> float | None:
+        """Reference thrust-axis angle at ``alt_m`` [rad] (as :meth:`gamma`)."""
+        return self._at(self.gamma_rad if self.pitch_rad is None else self.pitch_rad, alt_m)
 
 
-def path_from_samples(alt_m, v_ned, azimuth_rad: float, min_speed_m_s: float = 1.0):
+def path_from_samples(alt_m, v_ned, azimuth_rad: float, body_x_ned=None,
+                      min_speed_m_s: float = 1.0):  # fmt: skip
     """A :class:`ReferencePath` from a flown ascent: samples (altitude [m], Earth-relative
-    velocity NED [m/s]) in time order; the samples slower than ``min_speed_m_s`` and those
-    not above every earlier altitude are left out."""
+    velocity NED [m/s], and the body x axis in NED, unit) in time order; the samples slower
+    than ``min_speed_m_s`` and those not above every earlier altitude are left out."""
     ca, sa = math.cos(azimuth_rad), math.sin(azimuth_rad)
     hs: list[float] = []
     gs: list[float] = []
-    for h, (vn, ve, vd) in zip(alt_m, v_ned, strict=True):
+    ps: list[float] = []
+    for i, (h, (vn, ve, vd)) in enumerate(zip(alt_m, v_ned, strict=True)):
         if math.sqrt(vn * vn + ve * ve + vd * vd) < min_speed_m_s or (hs and h <= hs[-1]):
             continue
         hs.append(float(h))
         gs.append(math.atan2(-vd, vn * ca + ve * sa))
-    return ReferencePath(tuple(hs), tuple(gs))
+        if body_x_ned is not None:
+            bn, be, bd = body_x_ned[i]
+            ps.append(math.atan2(-bd, bn * ca + be * sa))
+    return ReferencePath(tuple(hs), tuple(gs), tuple(ps) if body_x_ned is not None else None)
 
 
 @dataclass(frozen=True)
@@ -268,18 +285,26 @@ class PathTracking:
 
     Notes
     -----
-    With u_ref the unit vector at the reference angle gamma_ref(h) in the launch plane and
-    v_hat the unit Earth-relative velocity, the command is d = unit(u_ref + K (u_ref - v_hat)),
-    K = V / (g0 tau). Flight-path dynamics (Wiesel, *Spaceflight Dynamics*, ch. 9):
-    V dgamma/dt = a sin(theta - gamma) - g cos(gamma) (+ lift), a = T/m; the thrust is then
+    With u_ref the unit vector at the reference angle gamma_ref(h) in the launch plane,
+    t_ref the reference's thrust axis theta_ref(h) (the program's lead over the velocity in
+    its kick) and v_hat the unit air-relative velocity, the command is
+    d = unit(t_ref + K (u_ref - v_hat)), K = V / (g0 tau). Flight-path dynamics (Wiesel,
+    *Spaceflight Dynamics*, ch. 9): V dgamma/dt = a sin(theta - gamma) - g cos(gamma)
+    (+ lift), a = T/m; on a path flown along the velocity (t_ref = u_ref) the thrust is
     (1 + K) e off the velocity for an error e = gamma_ref - gamma, and to first order
     de/dt = -(a / (g0 tau) + (a - g sin gamma) / V) e: the first term decays with the time
     constant tau g0 / a (between tau / 2 and tau for a thrust-to-weight ratio of 1 to 2, at
-    any speed), the second is the gravity turn's own (dV/dt / V). The cross-range velocity is nulled
-    the same way (u_ref has none). The gravity turn of an open-loop program is neutrally
-    stable in gamma: an error (a wind's drift at low speed, a weaker motor) grows over the
-    burn of a stage near T/W 1. Above the path's end the command is the Earth-relative
-    velocity (a gravity turn). Load relief towards the air-relative velocity is applied
+    any speed), the second is the gravity turn's own (dV/dt / V). The cross-range velocity
+    is nulled the same way (u_ref has none). The air-relative velocity is the one tracked: a
+    finned first stage weathercocks into it at any dynamic pressure its vanes cannot hold an
+    angle of attack at, so a path in the air mass is one it can fly; over the ground it then
+    drifts with the wind (a 15 m/s wind moves the burnout flight-path angle by about
+    15 sin(gamma) / V rad). The gravity turn of an open-loop program is neutrally stable in
+    gamma: an error (the fins' drift in a wind during the vertical rise, a weaker motor)
+    grows over the burn of a stage near T/W 1. The correction is faded in (smoothstep) over
+    ``program.kick_s`` after the vertical rise, which flies the program. Above the path's
+    end the command is the velocity (a gravity turn). Load relief towards the air-relative
+    velocity is applied
     by the flight software on top of it.
     """
 
@@ -309,14 +334,16 @@ class PathTracking:
         g_ref = self.path.gamma(fc.alt_m)
         if v < 1.0:
             return self.program.command(t, x, fc, omega_E)
-        if g_ref is None:  # beyond the reference: the gravity turn on the Earth-relative velocity
+        if g_ref is None:  # beyond the reference: the gravity turn
             ref = (v_fwd / v, v_stb / v, v_up / v)
             corr = (0.0, 0.0, 0.0)
         else:
-            ref = (math.cos(g_ref), 0.0, math.sin(g_ref))
+            th = self.path.pitch(fc.alt_m)
+            ref = (math.cos(th), 0.0, math.sin(th))  # the reference thrust axis
+            cg, sg = math.cos(g_ref), math.sin(g_ref)
             r = min(ramp, 1.0)  # faded in smoothly (no step of the command's rate)
             k = r * r * (3.0 - 2.0 * r) * v / (G0 * self.time_constant_s)
-            corr = (k * (ref[0] - v_fwd / v), k * (-v_stb / v), k * (ref[2] - v_up / v))
+            corr = (k * (cg - v_fwd / v), k * (-v_stb / v), k * (sg - v_up / v))
         a, b, c = _unit((ref[0] + corr[0], ref[1] + corr[1], ref[2] + corr[2]))
         cos_lean = _dot((a, b, c), ref)
         if cos_lean < math.cos(self.max_correction_rad):  # capped: turned from ref by the cap

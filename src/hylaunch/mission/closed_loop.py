@@ -88,8 +88,8 @@ def reference_path(know, env, plan, law, x0, rail):
     (:class:`~hylaunch.gnc.guidance.ReferencePath`): the flight software's vehicle
     ``know`` flown by the flight software on the open-loop stage-1 program ``law`` in calm
     air, with the true state, from the pad position of ``x0`` with its own mass and lift-off
-    time to its burnout: the ascent the program gives the nominal vehicle (pre-flight
-    trajectory design, not a measurement).
+    time to its burnout: the ascent the program gives the nominal vehicle, its flight-path
+    angle and its thrust axis (pre-flight trajectory design, not a measurement).
     Its phase is not reported to the status observers."""
     from hylaunch.earth.wind import ConstantWind
     from hylaunch.mission import phases
@@ -111,7 +111,10 @@ def reference_path(know, env, plan, law, x0, rail):
     finally:
         phases.PHASE_OBSERVERS.extend(observers)
     traj = run.phases[-1].traj
-    return path_from_samples(traj.alt_m, traj.v_ned, plan.azimuth_rad)
+    yaw, pitch = traj.euler_rad[:, 0], traj.euler_rad[:, 1]  # body x axis in NED
+    body_x = np.column_stack([np.cos(pitch) * np.cos(yaw), np.cos(pitch) * np.sin(yaw),
+                              -np.sin(pitch)])  # fmt: skip
+    return path_from_samples(traj.alt_m, traj.v_ned, plan.azimuth_rad, body_x)
 
 
 def _n(stack) -> int:
