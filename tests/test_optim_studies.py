@@ -70,7 +70,7 @@ def test_stage_inert_masses_from_the_stack():
 
 @pytest.mark.slow
 def test_microgravity_optimum_beats_the_file_flight():
-    """Published-question check (about 4 min: one 6-DOF flight and one solve): at the file's
+    """Published-question check (about 12 s: one 6-DOF flight and one solve): at the file's
     300 kg payload the optimised microgravity time is at least the 6-DOF flight's own (the
     file's near-vertical program is one feasible trajectory, up to the 1 % of model
     differences between the 3-DOF and the 6-DOF)."""
