@@ -107,7 +107,8 @@ def _advance(lim, rlim, wn, z, servo, old_cmd, new_cmd, delay, T):
     r = np.empty(4)
     for i in range(4):
         d[i], r[i] = servo[i][0], servo[i][1]
-    out[0, :] = d
+    for i in range(4):
+        out[0, i] = d[i]
     t_prev = 0.0
     for j in range(1, nt):
         tau = taus[j]
@@ -115,7 +116,8 @@ def _advance(lim, rlim, wn, z, servo, old_cmd, new_cmd, delay, T):
         for i in range(4):
             u = old_cmd[i] if use_old else new_cmd[i]
             d[i], r[i] = _servo_update(lim, rlim, wn, z, d[i], r[i], u, tau - t_prev)
-        out[j, :] = d
+        for i in range(4):
+            out[j, i] = d[i]
         t_prev = tau
     rows = (
         (out[0, 0], out[0, 1], out[0, 2], out[0, 3]),
@@ -428,7 +430,8 @@ def tick_kernel(u, k, cs, rec, mas, grid, rows, cdc, ds):
     cur = (u[sv], u[sv + 2], u[sv + 4], u[sv + 6])
     rmax = (u[U_RMAX], u[U_RMAX + 1], u[U_RMAX + 2])
     al = _allocate(mx, my, mz, kp_v, kr_v, has_v, lim, rate, cur, T, rmax, True, 1e-9)
-    o[O_AL : O_AL + 19] = al
+    for i in range(19):
+        o[O_AL + i] = al[i]
     # the four servos over the period (the old command until the delay)
     servo = ((u[sv], u[sv + 1]), (u[sv + 2], u[sv + 3]), (u[sv + 4], u[sv + 5]),
              (u[sv + 6], u[sv + 7]))  # fmt: skip
@@ -455,7 +458,8 @@ def tick_kernel(u, k, cs, rec, mas, grid, rows, cdc, ds):
     pw = _pwm(k[K_PPER], k[K_PQ], k[K_TMIN], k[K_PTHR], k[K_PISP],
               (k[K_TQ], k[K_TQ + 1], k[K_TQ + 2]), (al[4], al[5], al[6]),
               (u[U_CARRY], u[U_CARRY + 1], u[U_CARRY + 2]))  # fmt: skip
-    o[O_ON : O_PROP + 1] = pw
+    for i in range(10):
+        o[O_ON + i] = pw[i]
     o[O_JET] = 1.0 if jet_ok else 0.0
     o[O_KP], o[O_KR] = kp_v, kr_v
     return o
