@@ -272,3 +272,37 @@ def test_optimize_cli_default_mesh_is_12(tmp_path, monkeypatch):
         main(["optimize", str(SEED), "--out", str(tmp_path / "o")])
     assert DEFAULT_MESH == 12
     assert seen["meshes"] == (12,)
+
+
+def test_retimed_guesses_follow_the_new_sequence():
+    """Invariant of the re-timing of another vehicle's guesses: each phase spans its fixed
+    start and end (a free start follows the previous end, a free end keeps the duration),
+    the motor clock of a burning phase runs with the time from its start value (d tau /
+    dt = 1) while a coast's is held, the masses scale by the lift-off ratio."""
+    from types import SimpleNamespace
+
+    from hylaunch.studies.optimal.ascent_ocp import I_M, I_TAU
+    from hylaunch.studies.optimal.ascent_run import retimed
+    from hylaunch.studies.optimal.collocation import PhaseGuess
+
+    def guess(t0, t1, tau0, burning, m0):
+        t = np.linspace(t0, t1, 11)
+        x = np.zeros((11, 10))
+        x[:, I_TAU] = tau0 + (t - t0) if burning else tau0
+        x[:, I_M] = m0 - (t - t0)
+        return PhaseGuess(t, x, np.zeros((11, 3)))
+
+    old = [guess(0.0, 40.0, 0.0, True, 1000.0), guess(40.0, 45.0, 40.0, False, 900.0),
+           guess(45.0, 145.0, 0.0, True, 500.0)]  # fmt: skip
+    segs = [SimpleNamespace(t0=0.0, tf=50.0), SimpleNamespace(t0=None, tf=None),
+            SimpleNamespace(t0=None, tf=180.0)]  # fmt: skip
+    new = retimed(old, segs, 1100.0)
+    assert new[0].t_s[0] == 0.0 and new[0].t_s[-1] == pytest.approx(50.0, abs=1e-12)
+    assert new[1].t_s[0] == pytest.approx(50.0) and new[1].t_s[-1] == pytest.approx(55.0)
+    assert new[2].t_s[0] == pytest.approx(55.0) and new[2].t_s[-1] == pytest.approx(180.0)
+    for g in (new[0], new[2]):
+        assert np.allclose(np.diff(g.x[:, I_TAU]), np.diff(g.t_s))
+    assert np.all(new[1].x[:, I_TAU] == 40.0)
+    assert new[2].x[0, I_TAU] == 0.0  # the stage's ignition keeps its clock at 0
+    assert new[0].x[0, I_M] == pytest.approx(1100.0)
+    assert new[2].x[0, I_M] == pytest.approx(500.0 * 1.1)

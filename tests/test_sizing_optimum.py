@@ -125,3 +125,34 @@ def test_calibrated_model_margin_equals_the_optimum(tmp_path, payload_delta_kg):
     g_int = O.gravity_integrals(opt, 3, MU)
     assert np.allclose(cal.gravity_m_s2, g_int / np.array(real.burn_s), rtol=1e-12)
     assert 0.0 <= cal.p_amb_eff_Pa <= 101_325.0
+
+
+@pytest.mark.slow
+def test_optimum_check_on_the_shipped_400km_design(tmp_path):
+    """Invariants on the real case (about a minute): at the shipped 400 km design the
+    optimal ascent converges from the 6-DOF flight of its own program; the model
+    calibrated on it predicts the optimum's margin at that design (to rounding); the
+    calibrated gravity terms are a fraction of g (0 < g sin(gamma) < 9.81 m/s^2) and the
+    back-pressure term lies between vacuum and sea level; the optimal steering flown in
+    6-DOF reaches the orbit within 10 km of the target (the 6-DOF cutoff and
+    circularisation tolerances are a few km)."""
+    from hylaunch.cli._sizing_common import read_guidance, read_losses, read_start
+    from hylaunch.studies.sizing.model import circular_speed_m_s
+    from hylaunch.studies.sizing.run import build_point, linearise
+
+    summary = ROOT / "examples" / "sized" / "400km" / "summary.toml"
+    m = load_sizing_mission(ROOT / "examples" / "missions" / "size_400km.toml")
+    m = m.with_start(read_start(summary))
+    x = np.array([v.start for v in m.variables()], float)
+    _, _, _, real = build_point(m, x, tmp_path, "t")
+    lin = linearise(m, x, real, tmp_path, jacobian=False)
+    model = SizingModel(m, lin, read_losses(summary), circular_speed_m_s(400e3))
+    chk, cal = O.optimum_check(m, model, x, real, tmp_path, "t", read_guidance(summary))
+    assert chk.converged and cal is not None, chk.optimum_status
+    got = SizingModel(m, lin, cal, model.v_circ).evaluate(x)["margin_m_s"]
+    assert got == pytest.approx(chk.optimum_margin_m_s - m.spec.sizing.reserve_m_s, abs=1e-6)
+    assert all(0.0 < g < 9.81 for g in cal.gravity_m_s2)
+    assert 0.0 <= cal.p_amb_eff_Pa <= 101_325.0
+    s = chk.summary
+    assert s["perigee_km"] == pytest.approx(400.0, abs=10.0)
+    assert s["apogee_km"] == pytest.approx(400.0, abs=10.0)

@@ -62,7 +62,7 @@ def size(
         raise InputError(f"--prefix {prefix!r}: need letters, digits, '_' or '-'")
     check_out(out)
     m = load_sizing_mission(mission)
-    start_losses = guidance = None
+    start_losses = guidance = guess_file = None
     if losses is not None:
         from hylaunch.io.config import check_file
 
@@ -70,6 +70,8 @@ def size(
         start_losses = read_losses(losses)
         start = read_start(losses)
         guidance = read_guidance(losses)
+        near = sorted(losses.parent.glob("*_launcher.toml"))
+        guess_file = near[0] if len(near) == 1 else None
         if start is not None and len(start) == len(m.stages):
             m = m.with_start(start)
         if len(start_losses.gravity_m_s2) != len(m.stages):
@@ -84,7 +86,7 @@ def size(
     )
     with tempfile.TemporaryDirectory(prefix="hylaunch-size-") as work:
         res = size_vehicle(m, Path(work), log=log, fly=fly, prefix=prefix, losses=start_losses,
-                           guidance=guidance)  # fmt: skip
+                           guidance=guidance, guess_file=guess_file)  # fmt: skip
     files = write_outputs(res, out, prefix)
     doc = summary_dict(res)
     ok = res.feasible and (not res.checks or res.checks[-1].achieved)

@@ -183,6 +183,27 @@ def guess_from_flight(
     return out
 
 
+def retimed(guesses, segs, m_start_kg: float) -> list[PhaseGuess]:
+    """Another vehicle's per-phase guesses on this sequence: each phase's times mapped
+    linearly onto its fixed start and end (a free start follows the previous phase's end,
+    a free end keeps the guess's duration), the motor clock of a burning phase running with
+    the time from its start value, the masses scaled by the ratio of the lift-off masses."""
+    out, prev = [], None
+    k_m = m_start_kg / float(guesses[0].x[0, I_M])
+    for g, s in zip(guesses, segs, strict=True):
+        t = np.asarray(g.t_s, float)
+        a = s.t0 if s.t0 is not None else (prev if prev is not None else t[0])
+        b = s.tf if s.tf is not None else a + (t[-1] - t[0])
+        tn = a + (t - t[0]) * (b - a) / max(t[-1] - t[0], 1e-9)
+        x = np.array(g.x, float)
+        if x[-1, I_TAU] > x[0, I_TAU]:  # burning: the clock runs with the time from its start
+            x[:, I_TAU] = x[0, I_TAU] + (tn - tn[0])
+        x[:, I_M] *= k_m
+        out.append(PhaseGuess(tn, x, np.array(g.u, float)))
+        prev = b
+    return out
+
+
 def _results(case, segs, sol: Solution, opt) -> tuple[PhaseResult, ...]:
     atm = environment_atmosphere(case.environment)
     res = []
@@ -208,6 +229,7 @@ def optimise_ascent(
     times: dict | None = None,
     guesses: list | None = None,
     modify: Callable | None = None,
+    retime: bool = False,
 ) -> AscentOptimum:
     """Optimise the ascent of a built launcher case (:func:`hylaunch.cases.launcher.load_launcher`).
 
@@ -223,6 +245,8 @@ def optimise_ascent(
     guesses : per-phase guesses (e.g. a previous optimum's ``as_guess``) instead of the flight
     modify : (burns, drops) -> (burns, drops, lift-off mass change [kg]): a variant of the
         vehicle's configurations (e.g. :mod:`hylaunch.studies.sensitivity`)
+    retime : ``guesses`` are another vehicle's (e.g. a neighbouring design's optimum, same
+        phase sequence): map them onto this sequence's times (:func:`retimed`)
     """
     from hylaunch.cases.launcher import fly_launcher
     from hylaunch.mission.phases import liftoff_time
@@ -260,6 +284,12 @@ def optimise_ascent(
     segs = sequence(case, burns, drops, t_lift, opt)
     atm = environment_atmosphere(env)
     sols = []
+    if guesses is not None and retime:
+        if len(guesses) != len(segs):
+            raise SimulationError(
+                f"initial guess: {len(guesses)} phases given, the sequence has {len(segs)}"
+            )
+        guesses = retimed(guesses, segs, x_start[I_M])
     if guesses is None:
         guesses = guess_from_flight(case, flight, segs, kick0, times=times)
         if options.objective == "payload":

@@ -106,7 +106,7 @@ class SizingSpec(Schema):
     trust_region: float = Field(0.3, gt=0.01, le=1.0)  # relative step of each variable
     fly_checks: int = Field(2, ge=0, le=6)  # loss calibrations on the optimal ascent
     optimum_mesh: int = Field(12, ge=4, le=60)  # collocation intervals per burn phase
-    optimum_max_iter: int = Field(300, ge=20, le=5000)  # IPOPT iterations per optimum
+    optimum_max_iter: int = Field(500, ge=20, le=5000)  # IPOPT iterations per optimum
 
 
 class SizingFile(Schema):

@@ -46,6 +46,10 @@ PAYLOAD_LADDER_M_S = (0.0, 150.0, 400.0)
 #: flight that ends before the fairing jettison or the cutoff): the first guess only; the
 #: optimiser chooses the kick
 GUESS_KICKS_DEG = (1.0, 3.0, 6.0, 10.0, 15.0, 20.0, 25.0)
+#: payload fractions of the guess flights: a design sized to its reserve may not reach the
+#: cutoff with a program tuned for another vehicle; a lighter payload leaves it delta-v
+#: for that (the guess only: the optimum carries the mission's payload)
+GUESS_PAYLOAD_FRACTIONS = (1.0, 0.5, 0.1)
 
 
 @dataclass
@@ -76,6 +80,7 @@ class FlightCheck:
     summary: dict
     guidance: dict = field(default_factory=dict)
     converged: bool = True
+    guesses: list | None = None  # the optimum's phases, the next design's first guess
 
 
 def gravity_integrals(opt, n_stages: int, gm_m3_s2: float) -> np.ndarray:
@@ -142,44 +147,84 @@ def calibrate(model, x, real, opt, env, exit_area_m2: float, payload_delta_kg: f
     return LossModel(tuple(float(v) for v in g), float(other), p_eff, src)
 
 
-def _guess_cases(case):
-    """The case itself, then its lift-off program with each kick of :data:`GUESS_KICKS_DEG`
-    (nearest the case's own first)."""
-    yield case
+def _light(case, path: Path, fraction: float):
+    """The case of the launcher file ``path`` with its payload times ``fraction``."""
+    from hylaunch.cases.launcher import load_launcher
+    from hylaunch.io.config import read_toml
+    from hylaunch.io.toml_write import toml_document
+
+    if fraction == 1.0:
+        return case
+    doc = read_toml(path)
+    doc["payload"]["mass_kg"] = fraction * float(doc["payload"]["mass_kg"])
+    light = path.with_name(f"{path.stem}_guess.toml")
+    light.write_text(toml_document(doc, "guess flight of the optimal ascent (lighter payload)"))
+    return load_launcher(light)
+
+
+def _guess_cases(case, path: Path):
+    """(case to optimise, case whose 6-DOF flight is the guess): the design's own program
+    with the payload times each of :data:`GUESS_PAYLOAD_FRACTIONS` (a marginal design
+    reaches the cutoff with a lighter payload), then the lightest with each kick of
+    :data:`GUESS_KICKS_DEG` (nearest the design's own first)."""
+    for f in GUESS_PAYLOAD_FRACTIONS:
+        yield case, _light(case, path, f)
     lo = case.plan.liftoff
+    light = _light(case, path, GUESS_PAYLOAD_FRACTIONS[-1])
     for k in sorted(GUESS_KICKS_DEG, key=lambda k: abs(k - lo.kick_deg)):
-        yield replace(case, plan=replace(case.plan, liftoff=replace(lo, kick_deg=k)))
+        c = replace(case, plan=replace(case.plan, liftoff=replace(lo, kick_deg=k)))
+        g = replace(light, plan=replace(light.plan, liftoff=replace(lo, kick_deg=k)))
+        yield c, g
 
 
-def _optimum(case, options, sz, say):
-    """The ascent optimum from the first 6-DOF flight of :func:`_guess_cases` that flies
-    every phase the optimiser needs a guess for; (optimum, the case it started from)."""
+def _optimum(case, path, options, sz, say, guesses=None):
+    """The ascent optimum from ``guesses`` (a neighbouring design's optimum, re-timed) when
+    it converges from them, else from the first 6-DOF flight of :func:`_guess_cases` that
+    flies every phase the optimiser needs a guess for; (optimum, the case it started
+    from)."""
     from hylaunch.cases.launcher import fly_launcher
     from hylaunch.errors import SimulationError
     from hylaunch.studies.optimal.ascent_run import optimise_ascent
 
-    last = None
-    for c in _guess_cases(case):
+    if guesses is not None:
         try:
-            flight = fly_launcher(c)
+            opt = optimise_ascent(case, None, options, meshes=(sz.optimum_mesh,),
+                                  max_iter=sz.optimum_max_iter, guesses=guesses,
+                                  retime=True)  # fmt: skip
+        except SimulationError as exc:
+            if str(exc).startswith("optimise:"):
+                raise
+            say(f"    no guess from the previous optimum: {exc}")
+        else:
+            if opt.success:
+                return opt, case
+            say(f"    from the previous optimum: {opt.status}; from 6-DOF flights ...")
+    last = None
+    for c, g in _guess_cases(case, path):
+        try:
+            flight = fly_launcher(g)
             return optimise_ascent(c, flight, options, meshes=(sz.optimum_mesh,),
                                    max_iter=sz.optimum_max_iter), c  # fmt: skip
         except SimulationError as exc:  # the flight failed, or it gives no guess
             if str(exc).startswith("optimise:"):
                 raise
             last = exc
-            kick = c.plan.liftoff.kick_deg
-            say(f"    no guess from the 6-DOF flight with kick {kick:g} deg: {exc}")
+            say(
+                f"    no guess from the 6-DOF flight with kick {g.plan.liftoff.kick_deg:g} deg, "
+                f"payload {g.config.payload.mass_kg:g} kg: {exc}"
+            )
     raise SimulationError(f"optimal ascent: no usable 6-DOF guess flight ({last})")
 
 
-def optimum_check(mission, model, x, real, work: Path, prefix: str, guidance=None, log=None):
+def optimum_check(mission, model, x, real, work: Path, prefix: str, guidance=None, log=None,
+                  guesses=None):  # fmt: skip
     """Optimise the ascent of the design ``x`` (built as ``real``), calibrate the loss model
     on it and fly its steering in 6-DOF. Returns (:class:`FlightCheck`, LossModel or None
     when no optimum converged).
 
     ``guidance``: the ``[guidance]`` table of a previous design's optimum, flown by the
-    6-DOF flight that gives the optimiser its first guess (default: the template's)."""
+    6-DOF flight that gives the optimiser its first guess (default: the template's);
+    ``guesses``: that optimum's phases (:meth:`PhaseSolution.as_guess`), tried first."""
     from hylaunch.analysis.constraints import flight_constraints
     from hylaunch.cases.launcher import fly_launcher, load_launcher
     from hylaunch.io.config import read_toml
@@ -205,7 +250,7 @@ def optimum_check(mission, model, x, real, work: Path, prefix: str, guidance=Non
             + ") ..."
         )
         options = AscentOptions(objective="final_mass", payload_delta_kg=delta)
-        opt, case = _optimum(case, options, sz, say)
+        opt, case = _optimum(case, path, options, sz, say, guesses)
         say(f"    {opt.status}, {opt.iterations} iterations, {opt.solve_s:.0f} s")
         if opt.success:
             break
@@ -244,6 +289,7 @@ def optimum_check(mission, model, x, real, work: Path, prefix: str, guidance=Non
         summary={k: v for k, v in s.items() if isinstance(v, int | float | str | bool)},
         guidance=doc["guidance"],
         converged=bool(opt.success),
+        guesses=[ph.as_guess() for ph in opt.solutions[-1].phases] if opt.success else None,
     )
     return chk, losses
 

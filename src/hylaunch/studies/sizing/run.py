@@ -159,7 +159,8 @@ def _dummy_lin(mission, x):
 
 def size_vehicle(mission, work: Path, log: Callable[[str], None] | None = None,
                  fly: bool = True, losses: LossModel | None = None,
-                 prefix: str = "sized", guidance: dict | None = None) -> SizingResult:  # fmt: skip
+                 prefix: str = "sized", guidance: dict | None = None,
+                 guess_file: Path | None = None) -> SizingResult:  # fmt: skip
     """Size the mission's vehicle for minimum lift-off mass (module docstring).
 
     Parameters
@@ -171,6 +172,8 @@ def size_vehicle(mission, work: Path, log: Callable[[str], None] | None = None,
     losses : starting loss model (default :func:`default_losses`)
     guidance : ``[guidance]`` table flown by the first guess flight of the optimal ascent
         (e.g. a previous sizing's; default: the template's)
+    guess_file : a launcher file of a neighbouring design (e.g. a previous sizing's): its
+        optimal ascent is the first guess of this sizing's first optimal ascent
     """
     say = log or (lambda s: None)
     t0 = time.perf_counter()
@@ -185,6 +188,7 @@ def size_vehicle(mission, work: Path, log: Callable[[str], None] | None = None,
     res = SizingResult(mission, x, [], None, {}, losses)
     checks_left = sz.fly_checks if fly else 0
     v_cap = violation_cap(sz.reserve_m_s)
+    guesses = _guesses_of(guess_file, sz, say) if fly and guess_file is not None else None
     k = 0
     while True:
         converged = False
@@ -202,8 +206,9 @@ def size_vehicle(mission, work: Path, log: Callable[[str], None] | None = None,
             # the first calibration at the start design: the model's optimum with the
             # built-in losses may not reach the orbit, which leaves no optimal ascent
             say(f"optimal ascent of the start design (lift-off {real.liftoff_kg:.1f} kg) ...")
-            chk, cal = _check(mission, model, x, real, work, prefix, guidance, say)
+            chk, cal = _check(mission, model, x, real, work, prefix, guidance, say, guesses)
             res.checks.append(chk)
+            guesses = chk.guesses or guesses
             if cal is not None:
                 guidance, losses, res.losses = chk.guidance, cal, cal
                 model = SizingModel(mission, lin, losses, v_circ)
@@ -282,8 +287,9 @@ def size_vehicle(mission, work: Path, log: Callable[[str], None] | None = None,
         if not fly:
             break
         say(f"optimal ascent of the built design (lift-off {res.real.liftoff_kg:.1f} kg) ...")
-        chk, cal = _check(mission, model, res.x, res.real, work, prefix, guidance, say)
+        chk, cal = _check(mission, model, res.x, res.real, work, prefix, guidance, say, guesses)
         guidance = chk.guidance
+        guesses = chk.guesses or guesses
         res.checks.append(chk)
         close = chk.converged and abs(chk.optimum_margin_m_s - sz.reserve_m_s) < CHECK_TOL_M_S
         res.calibrated = close
@@ -311,9 +317,26 @@ def size_vehicle(mission, work: Path, log: Callable[[str], None] | None = None,
     return res
 
 
-def _check(mission, model, x, real, work, prefix, guidance, say):
+def _guesses_of(path: Path, sz, say):
+    """The optimal ascent of a launcher file as per-phase guesses (None if it fails)."""
+    from hylaunch.cases.launcher import load_launcher
+    from hylaunch.studies.optimal.ascent_ocp import AscentOptions
+    from hylaunch.studies.optimal.ascent_run import optimise_ascent
+
+    say(f"optimal ascent of {path.name} (the first guess) ...")
+    try:
+        opt = optimise_ascent(load_launcher(path), None, AscentOptions(objective="final_mass"),
+                              meshes=(sz.optimum_mesh,), max_iter=sz.optimum_max_iter)  # fmt: skip
+    except (InputError, SimulationError) as exc:
+        say(f"  failed: {exc}")
+        return None
+    say(f"  {opt.status}, {opt.iterations} iterations, {opt.solve_s:.0f} s")
+    return [ph.as_guess() for ph in opt.solutions[-1].phases] if opt.success else None
+
+
+def _check(mission, model, x, real, work, prefix, guidance, say, guesses=None):
     """:func:`~hylaunch.studies.sizing.optimum.optimum_check` with its progress line."""
-    chk, cal = optimum_check(mission, model, x, real, work, prefix, guidance, say)
+    chk, cal = optimum_check(mission, model, x, real, work, prefix, guidance, say, guesses)
     say(
         f"  3-DOF optimum: margin {chk.optimum_margin_m_s:+.0f} m/s "
         f"({chk.optimum_margin_kg:.2f} kg left, {chk.optimum_status}); 6-DOF with its "
