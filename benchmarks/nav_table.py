@@ -9,8 +9,9 @@ magnetometer + radio altimeter). Printed per flight: the navigation error norms 
 insertion (position, velocity, attitude) with the filter's 3-sigma, the osculating
 perigee / apogee / inclination and their differences from the true-state flight, and the
 outcome. The flights run in worker processes (``--workers``; 1 on a shared machine); the
-results are kept as JSON lines (``--results``) so that ``--print-only`` reprints the table
-and ``--docs`` writes it into docs/navigation.md.
+results are kept as JSON lines (``--results``) so that ``--print-only`` reprints the table.
+The table of docs/navigation.md is written by ``python tools/docs_numbers.py nav_table``
+from :func:`fly` and :func:`markdown`.
 
     python benchmarks/nav_table.py [--files F ...] [--imus ...] [--aids ...] [--workers 1]
 """
@@ -110,10 +111,6 @@ def print_table(rows: list[dict]) -> None:
                   f"{_f(r['nav_last_gps_fix_s'], '10.1f')}  {out}")  # fmt: skip
 
 
-MARK_BEGIN = "<!-- nav_table: begin (written by benchmarks/nav_table.py --docs) -->"
-MARK_END = "<!-- nav_table: end -->"
-
-
 def _outcome(r: dict) -> str:
     if r.get("outcome"):
         return str(r["outcome"])
@@ -162,15 +159,6 @@ def markdown(rows: list[dict]) -> str:
     return "\n".join(out) + "\n"
 
 
-def write_docs(rows: list[dict], doc: Path) -> None:
-    """Replace the text between :data:`MARK_BEGIN` and :data:`MARK_END` in ``doc``."""
-    text = doc.read_text()
-    i, j = text.find(MARK_BEGIN), text.find(MARK_END)
-    if i < 0 or j < i:
-        raise SystemExit(f"{doc}: the markers {MARK_BEGIN!r} ... {MARK_END!r} are missing")
-    doc.write_text(text[: i + len(MARK_BEGIN)] + "\n" + markdown(rows) + text[j:])
-
-
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--files", nargs="+", default=list(FILES))
@@ -187,8 +175,6 @@ def main(argv=None) -> int:
     ap.add_argument("--transfer-att-rad", type=float, default=None,
                     help="transfer alignment of this 1-sigma per axis [rad] instead of the pad "
                     "alignment")  # fmt: skip
-    ap.add_argument("--docs", action="store_true",
-                    help="write the table into docs/navigation.md between its markers")  # fmt: skip
     ap.add_argument(
         "--skip-true",
         action="store_true",
@@ -217,8 +203,6 @@ def main(argv=None) -> int:
     # the latest row of each (file, imu, aids) flight
     last = {(r["file"], r["imu"], r["aids"]): r for r in rows}
     print_table(list(last.values()))
-    if a.docs:
-        write_docs(list(last.values()), ROOT / "docs" / "navigation.md")
     return 0
 
 

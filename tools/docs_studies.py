@@ -479,9 +479,24 @@ def mc_rocketpy() -> dict[str, str]:
 BENCH_MC = ("--skip-launcher", "--n-sr", "1000", "--workers", "1")
 
 
+#: RocketPy's own progress and file messages, and the closing JSON of bench_mc.py: left out
+_RP_NOISE = ("Iterations completed", "The following", "A total of", "Starting Monte Carlo",
+             "Completed ", "Total wall time", "Results saved")  # fmt: skip
+
+
+def _bench_mc_text(text: str) -> str:
+    """bench_mc.py's measurement lines (the output of ``_bench``), without RocketPy's
+    progress messages and the JSON summary that repeats them."""
+    lines = text.splitlines()
+    if "{" in lines:
+        end = lines.index("{")
+        lines = [*lines[:end], "```"]
+    return "\n".join(x for x in lines if not x.lstrip().startswith(_RP_NOISE)) + "\n"
+
+
 def bench_mc() -> dict[str, str]:
     """Monte Carlo throughput (``benchmarks/bench_mc.py``), timed."""
-    return {"bench_mc.md": _bench("bench_mc.py", *BENCH_MC)}
+    return {"bench_mc.md": _bench_mc_text(_bench("bench_mc.py", *BENCH_MC))}
 
 
 STUDIES: dict[str, Callable[[], dict[str, str]]] = {
