@@ -103,6 +103,56 @@ STEPS_GRACE = 20_000
 STEPS_PER_S = 1_000.0
 
 
+class _EventValues:
+    """g(t, x) of every event of a run: those with a compiled form (``Event.compiled``) in
+    one call of :func:`hylaunch.dynamics._loop_kernels.event_values` (the operations of
+    their Python functions, as in the compiled loop), the others by their function. The
+    kernel is used only where its values at the run's start equal the functions' bit for
+    bit (as :meth:`hylaunch.dynamics.fastloop.CompiledLoop.agrees`), over a round planet,
+    on the compiled path (``SimOptions.compiled``)."""
+
+    def __init__(self, events: Sequence[Event], env: Environment, compiled: bool) -> None:
+        self._evs, self._env = list(events), env
+        self._py = [i for i, e in enumerate(self._evs) if e.compiled is None]
+        self._ep = None
+        if not compiled or len(self._py) == len(self._evs):
+            return
+        from hylaunch.dynamics import _loop_kernels as lk
+        from hylaunch.dynamics._fast_kernels import E_FLAT
+        from hylaunch.dynamics.eom import _cached_environment_arrays
+        from hylaunch.dynamics.fastloop import _KINDS
+
+        ea = _cached_environment_arrays(env)
+        if ea is None or ea[0][E_FLAT] != 0.0:
+            return
+        self._kind = np.array([_KINDS[e.compiled[0]] if e.compiled is not None
+                               else lk.EV_CONSTANT for e in self._evs], dtype=np.int64)  # fmt: skip
+        self._p = np.zeros((len(self._evs), 8))
+        for i, e in enumerate(self._evs):
+            if e.compiled is not None:
+                vals = e.compiled[1:]
+                self._p[i, : len(vals)] = vals
+        self._out = np.empty(len(self._evs))
+        self._kernel, self._ep = lk.event_values, ea[0]
+
+    def check(self, t: float, x: np.ndarray, g_python: list) -> None:
+        """Keep the kernel only if it gives the functions' values ``g_python`` at (t, x)."""
+        if self._ep is not None:
+            g = self(t, x)
+            if any(float(a) != float(b) for a, b in zip(g, g_python, strict=True)):
+                self._ep = None
+
+    def __call__(self, t: float, x: np.ndarray) -> list:
+        evs, env = self._evs, self._env
+        if self._ep is None:
+            return [ev.function(t, x, env) for ev in evs]
+        self._kernel(self._kind, self._p, float(t), x, self._ep, self._out)
+        g = self._out.tolist()
+        for i in self._py:
+            g[i] = evs[i].function(t, x, env)
+        return g
+
+
 def step_budget(options: SimOptions) -> tuple[int, float]:
     """(total budget, steps allowed per simulated second) of a run.
 
@@ -253,6 +303,8 @@ def simulate(
         f0 = fun(t, x)
         _check_finite(f0, "non-finite derivative", t, fail)
         g_prev = [ev.function(t, x, env) for ev in evs]
+        g_of = _EventValues(evs, env, opt.compiled)
+        g_of.check(t, x, g_prev)
         if loop is not None and not loop.agrees(t, x, g_prev):
             loop = None  # an event's compiled form is not its function
         # arming (Event.armed_after_phase / arm_time_s): crossings count only once armed
@@ -333,7 +385,7 @@ def simulate(
                     continue
             # accepted step: events
             t1 = step.t1
-            g_new = [ev.function(t1, step.y1, env) for ev in evs]
+            g_new = g_of(t1, step.y1)
             hits = []
             for i, ev in enumerate(evs):
                 if armed[i] and crossed(ev, g_prev[i], g_new[i]):
