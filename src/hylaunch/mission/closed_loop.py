@@ -161,9 +161,10 @@ def fly_closed_loop(stack, env, plan, knowledge=None) -> MissionResult:
         else:
             if peg is None:  # the target plane from the navigated state
                 peg = _upper_peg(know, env, p, k, navigated_state(fsw, t, x))
-            prog = _upper_law(p.upper[k - 2], t, cfg.burn_time_s, x) if p.upper else None
+            kcfg = know.configurations[run.cfg_index]  # the motor the guidance knows
+            prog = _upper_law(p.upper[k - 2], t, kcfg.burn_time_s, x) if p.upper else None
             spec = PhaseSpec("peg", None, True, t, 0.0, law=prog,
-                             peg=(peg, k - 2, cfg.burn_time_s))  # fmt: skip
+                             peg=(peg, k - 2, kcfg.burn_time_s))  # fmt: skip
         if last:
             evs.append(_cutoff_event(fsw))
         ended, (t, x, model) = run.run(f"stage{k}", x, t, None, True, 0.0, evs,
@@ -224,12 +225,13 @@ def fly_closed_loop(stack, env, plan, knowledge=None) -> MissionResult:
                                               duration=p.gnc.ullage_s, slow=True,
                                               spec=ull)  # fmt: skip
             cfg = run.cfg
+            kcfg = know.configurations[run.cfg_index]  # the motor the guidance knows
             gm = env.planet.gm_m3_s2
             xn = navigated_state(fsw, t, x)  # the plane of the navigated orbit
             h = np.cross(xn[0:3], xn[3:6])
             circ = Peg(
                 circular_target(env.planet.a_m + p.target_alt_m, gm, h / np.linalg.norm(h)),
-                (remaining_burn(cfg.thrust_mdot, t_motor, cfg.motor_end_time_s),),
+                (remaining_burn(kcfg.thrust_mdot, t_motor, kcfg.motor_end_time_s),),
                 InverseSquare(gm), period_s=p.gnc.peg_period_s,
             )  # fmt: skip
             evs = [
@@ -237,7 +239,8 @@ def fly_closed_loop(stack, env, plan, knowledge=None) -> MissionResult:
                 _cutoff_event(fsw, "circularised"),
             ]
             # the restart burns into the record's tail-off: planned to its end
-            spec = PhaseSpec("peg", None, True, t, t_motor, peg=(circ, 0, cfg.motor_end_time_s))
+            spec = PhaseSpec("peg", None, True, t, t_motor,
+                             peg=(circ, 0, kcfg.motor_end_time_s))  # fmt: skip
             ended, (t, x, _) = run.run(f"stage{n_stages}", x, t, None, True, t_motor, evs,
                                           spec=spec)  # fmt: skip
             t_ins, x_ins, last_end = t, np.array(x), ended
