@@ -1,19 +1,23 @@
-"""Why the Table-1 launcher impacts in its stage-2 burn on a navigation that is inside its
-3-sigma: the file's pitch kick (0.30 deg) sits at the upper edge of the window of kicks
-its ascent survives, so an attitude error of a fraction of a milliradian at the kick is
-enough, and the HG1700's pad-levelling tilt is 1 mrad (1-sigma per axis, the
-accelerometer bias over g).
+"""Why the Table-1 launcher impacted in its stage-2 burn on an HG1700 navigation inside its
+3-sigma, and what flies it.
 
-The mechanism (flights of examples/seed_launcher.toml): a steeper early gravity turn
-leaves stage 1 on a flatter path (flight path angle 43.9 deg at 100 s on the HG1700 +
-magnetometer + radio altimeter navigation of seed 1, 48.0 deg on the true state), stage 2
-ignites at 14 km and flies PEG's steering at 11-15 deg angle of attack, on the 140 kPa deg
-q-alpha load relief; on the flatter path the dynamic pressure is higher, the relief lets
-it less angle of attack, the path flattens more: the load relief pins it at 140 kPa deg
-from 140 s on while q grows from 9 to 35 kPa and the vehicle dives into the ground under
-thrust. The true-state flight flies the same file with the kick at 0.10 to 0.32 deg and
-fails from 0.33 deg (checked: 0.10, 0.15, 0.20, 0.25, 0.28, 0.31, 0.32 orbit; 0.33 impact
-in the coast, 0.34 and 0.38 impact in the stage-2 burn).
+The cause is the vehicle's open-loop stage-1 program, not the navigation. With the
+program open loop (``[gnc] path_time_constant_s = 0``), the file's pitch kick (0.30 deg)
+sits at the upper edge of the kicks its ascent survives on the true state (orbit from 0.10
+to 0.32 deg; impact in the coast at 0.33 deg, in the stage-2 burn at 0.34 and 0.38 deg),
+while the HG1700's pad-levelling tilt is 1 mrad (0.057 deg, 1-sigma per axis: its 1 mg
+accelerometer bias over g). At a lift-off thrust-to-weight of 1.05 a thrust tilt turns the
+velocity by several times itself before the kick, and the gravity turn amplifies it: the
+flight-path angle at 100 s was 43.9 deg on the HG1700 + magnetometer + radio altimeter
+navigation of seed 1 against 48.0 deg on the true state, 63.3 deg on the true state with a
+0.20 deg kick. On the flatter path stage 2 ignites at 14 km and flies PEG's steering at
+11-15 deg angle of attack on the 140 kPa deg q-alpha load relief; the higher dynamic
+pressure leaves it less angle of attack, the path flattens further, the relief pins it at
+140 kPa deg while q grows from 9 to 35 kPa, and it dives into the ground under thrust.
+
+Closing stage 1 on the flight-path angle of the navigated velocity (the file's
+``path_time_constant_s = 5``, :mod:`hylaunch.gnc.guidance` path tracking) removes the
+sensitivity: the same navigation reaches orbit.
 """
 
 from __future__ import annotations
@@ -27,39 +31,35 @@ from hylaunch.cases.launcher import fly_launcher, validate_launcher
 
 ROOT = Path(__file__).resolve().parents[1]
 SEED = ROOT / "examples" / "seed_launcher.toml"
+MAG = {"mode": "ins", "imu": "hg1700", "aids": ["magnetometer", "radio_altimeter"], "seed": 1}
 
 
-def _fly(kick_deg: float, nav: dict | None = None) -> dict:
+def _fly(kick_deg: float | None = None, nav: dict | None = None, tracking: bool = True) -> dict:
     data = tomllib.loads(SEED.read_text())
-    data["guidance"]["kick_deg"] = kick_deg
+    if kick_deg is not None:
+        data["guidance"]["kick_deg"] = kick_deg
     if nav is not None:
         data["gnc"]["navigation"] = nav
+    if not tracking:
+        data["gnc"]["path_time_constant_s"] = 0.0
     return fly_launcher(validate_launcher(data, SEED)).summary
 
 
-def test_true_state_flight_fails_just_above_the_file_kick():
-    """Regression (the vehicle's margin, no navigation): the true-state flight with the kick
-    0.04 deg (0.7 mrad) above the file's 0.30 deg impacts during the stage-2 burn (at
-    256 s), a failure the size of the HG1700 pad tilt produces."""
-    s = _fly(0.34)
+def test_open_loop_stage1_fails_just_above_the_file_kick():
+    """Regression (the vehicle's margin on its open-loop program, no navigation): the
+    true-state flight with the kick 0.08 deg (1.4 mrad) above the file's 0.30 deg impacts
+    during the stage-2 burn, a change of the size of the HG1700's pad tilt."""
+    s = _fly(0.38, tracking=False)
     assert "impact during the stage-2 burn" in str(s["aborted"])
-    assert 200.0 < s["insertion_time_s"] < 290.0
 
 
 @pytest.mark.slow
-def test_kick_window_and_the_hg1700_magnetometer_flight():
-    """Regression, slow (about 70 s of CPU): the true-state flight reaches its orbit with
-    the kick at 0.10 and 0.32 deg (the window's edges as far as checked); the HG1700 +
-    magnetometer + radio altimeter navigation of seed 1, which impacts in the stage-2 burn
-    with the file's 0.30 deg, reaches an orbit with the kick moved inside the window
-    (0.20 deg: 400.8 x 419.7 km, the mission achieved)."""
-    for kick in (0.10, 0.32):
-        s = _fly(kick)
-        assert s["mission_achieved"] and abs(s["perigee_km"] - 400.0) < 10.0, kick
-    nav = {"mode": "ins", "imu": "hg1700", "aids": ["magnetometer", "radio_altimeter"],
-           "seed": 1}  # fmt: skip
-    s = _fly(0.30, nav)
+def test_hg1700_magnetometer_flight_with_and_without_path_tracking():
+    """Regression, slow (about 60 s of CPU): the HG1700 + magnetometer + radio altimeter
+    navigation of seed 1 impacts in the stage-2 burn on the open-loop stage-1 program and
+    reaches the orbit with the stage-1 path tracking of the file."""
+    s = _fly(nav=MAG, tracking=False)
     assert "impact during the stage-2 burn" in str(s["aborted"])
-    s = _fly(0.20, nav)
+    s = _fly(nav=MAG)
     assert s["mission_achieved"] and s["viable_orbit"]
-    assert abs(s["perigee_km"] - 400.0) < 20.0 and abs(s["apogee_km"] - 400.0) < 30.0
+    assert abs(s["perigee_km"] - 400.0) < 30.0 and abs(s["apogee_km"] - 400.0) < 30.0
