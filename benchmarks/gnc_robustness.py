@@ -2,7 +2,9 @@
 unchanged, flown by the flight software that knows the nominal vehicle, with the plant
 dispersed one case at a time (thrust +-3 % per stage, Isp +-1 %, stage dry mass +10 %,
 payload +-20 %, a 15 m/s wind from each of four directions, stage-2 ignition 2 s late).
-The flight software is not re-tuned: its guidance measures the motor in flight (the
+The flight software is not re-tuned: stage 1 tracks the reference path of the nominal
+vehicle (hylaunch.gnc.guidance.PathTracking, its reference flown before lift-off with the
+nominal vehicle in calm air), the upper stages' guidance measures the motor in flight (the
 propellant used from the mass, the thrust from the sensed acceleration;
 hylaunch.gnc.burn_estimate) and re-solves PEG from the current state at every cycle.
 Prints a table of each case's insertion errors (perigee, apogee [km], inclination [deg]),
