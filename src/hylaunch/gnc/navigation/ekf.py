@@ -66,6 +66,7 @@ import numpy as np
 from hylaunch.earth.constants import PlanetConstants
 from hylaunch.earth.frames import ecef_to_geodetic_s
 from hylaunch.errors import InputError
+from hylaunch.gnc.navigation._kernels import strapdown_zonal
 from hylaunch.gnc.navigation._rot import c_ei as _c_ei
 from hylaunch.gnc.navigation._rot import c_ne as _c_ne
 from hylaunch.gnc.navigation._rot import dcm, qmul, qnormalize, rotvec_quat, skew
@@ -234,6 +235,12 @@ class ErrorStateEKF:
         self.spec = spec
         self.gravity = gravity
         self.gm = float(gravity.gm)
+        from hylaunch.earth.gravity import ZonalGravity
+
+        # the compiled strapdown step for the zonal models (bit-identical to strapdown_step)
+        zonal = isinstance(gravity, ZonalGravity)
+        g = gravity
+        self._zonal = (g.gm, g.a, g.j2, g.j3, g.j4) if zonal else None
         if gate_probability is not None and not 0.0 < gate_probability < 1.0:
             raise InputError(f"gate_probability = {gate_probability!r}: must be in (0, 1)")
         self.gate_probability = gate_probability
@@ -311,11 +318,18 @@ class ErrorStateEKF:
             dth = self._g_inv @ (sample.dtheta_B - self._g_mat @ dv - self.b_g * dt)
             self._acc_fb += dv
             self._acc_wb += dth
-        self.r, self.v, self.q, dv_I = strapdown_step(
-            self.r, self.v, self.q, dth, dv, dt, self.gravity
-        )
+        if self._zonal is not None:
+            o = strapdown_zonal(*self.r.tolist(), *self.v.tolist(), *self.q.tolist(),
+                                *dth.tolist(), *dv.tolist(), dt, *self._zonal)  # fmt: skip
+            self.r, self.v, self.q = np.array(o[0:3]), np.array(o[3:6]), np.array(o[6:10])
+            dv_I, g_I = np.array(o[10:13]), np.array(o[13:16])
+        else:
+            self.r, self.v, self.q, dv_I = strapdown_step(
+                self.r, self.v, self.q, dth, dv, dt, self.gravity
+            )
+            g_I = np.asarray(self.gravity.accel_s(*self.r.tolist()))
         self.omega_B = dth / dt
-        self.a_I = dv_I / dt + np.asarray(self.gravity.accel_s(*self.r.tolist()))
+        self.a_I = dv_I / dt + g_I
         self.t = sample.t_s
         self._acc_t += dt
         self._acc_dv += dv_I

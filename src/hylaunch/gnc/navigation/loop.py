@@ -236,7 +236,7 @@ class NavigationLoop:
         self.alignment: dict | None = None  # the pad alignment's record (truth-based)
         self._comp = _InsComponent(self)
         self._rows: list[tuple] = []
-        self._last_row: tuple | None = None
+        self._pending: tuple | None = None  # the last tick, when not logged yet: (t, x, est)
         self._t_log = -math.inf
         self._imu_raw = array("d")
         self._gps_raw = array("d")
@@ -256,8 +256,20 @@ class NavigationLoop:
     # ------------------------------------------------------------------ recording
 
     def _flush(self) -> None:
-        if self._last_row is not None and (not self._rows or self._rows[-1] is not self._last_row):
-            self._rows.append(self._last_row)
+        """Log the last tick (the end of a phase) if it was not logged at its time."""
+        if self._pending is not None:
+            self._rows.append(self._row(*self._pending))
+            self._pending = None
+
+    @staticmethod
+    def _row(t: float, x: np.ndarray, est) -> tuple:
+        """A record row: t, the estimate minus the truth (position, velocity, attitude; ECI)
+        and the filter's 1-sigma of those nine states."""
+        dr = np.asarray(est.r_I) - x[0:3]
+        dv = np.asarray(est.v_I) - x[3:6]
+        phi = attitude_error_I(x[6:10], np.asarray(est.q_BI))
+        sig = np.sqrt(np.maximum(np.asarray(est.cov_diag[0:9]), 0.0))
+        return (float(t), *dr.tolist(), *dv.tolist(), *phi.tolist(), *sig.tolist())
 
     def _record(self, t: float, x: np.ndarray, est, commands: Mapping[str, Any]) -> None:
         for s in commands.get("imu", ()):
@@ -274,15 +286,14 @@ class NavigationLoop:
         if alt is not None and alt.t_s > self._seen["radalt"]:
             self._seen["radalt"] = alt.t_s
             self._alt_raw.extend((alt.t_s, alt.h_m, alt.sigma_m))
-        dr = np.asarray(est.r_I) - x[0:3]
-        dv = np.asarray(est.v_I) - x[3:6]
-        phi = attitude_error_I(x[6:10], np.asarray(est.q_BI))
-        sig = np.sqrt(np.maximum(np.asarray(est.cov_diag[0:9]), 0.0))
-        row = (float(t), *dr.tolist(), *dv.tolist(), *phi.tolist(), *sig.tolist())
-        self._last_row = row
+        # the row is computed only for the ticks the record keeps (log_rate_hz, and the
+        # last tick of each phase at the flush), not at every IMU tick
         if t >= self._t_log - 1e-9:
-            self._rows.append(row)
+            self._rows.append(self._row(t, x, est))
             self._t_log = t + 1.0 / self.cfg.log_rate_hz
+            self._pending = None
+        else:
+            self._pending = (t, np.array(x[0:10], dtype=float), est)
 
     def record(self) -> dict[str, Any]:
         """The navigation record of the flight: ``errors`` (columns :data:`NAV_COLUMNS`,

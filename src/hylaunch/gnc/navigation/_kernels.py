@@ -1,0 +1,80 @@
+"""Compiled (numba) strapdown step of :mod:`.ins`, for the zonal gravity models.
+
+:func:`strapdown_zonal` performs the same floating-point operations in the same order as
+:func:`hylaunch.gnc.navigation.ins.strapdown_step` with
+:func:`hylaunch.earth.gravity.zonal_accel` as the gravity (Heun's rule for the
+gravitation and the position, the exact velocity increment, the quaternion product by the
+increment's rotation vector), so its results are the Python reference's bit for bit (test);
+it also returns the gravitation at the new position, which the filter needs for the
+published acceleration. Module-level functions only, for numba's on-disk cache.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+
+from hylaunch.earth.gravity import zonal_accel
+
+_zonal = numba.njit(cache=True)(zonal_accel)
+
+
+@numba.njit(cache=True)
+def strapdown_zonal(rx, ry, rz, vx, vy, vz, q0, q1, q2, q3, t0, t1, t2, a, b, c, dt,
+                    gm, ar, j2, j3, j4):  # fmt: skip
+    """One strapdown step (see :func:`.ins.strapdown_step`) on floats: position [m] and
+    velocity [m/s] ECI, q_BI, the compensated increments dtheta_B [rad] and dv_B [m/s]
+    over dt [s], and the zonal gravity's gm [m^3/s^2], reference radius [m], J2, J3, J4.
+
+    Returns 19 floats: r_I (3), v_I (3), q_BI (4), dv_I (3), the gravitation at the new
+    position (3) [m/s^2], and 0, 0, 0 (padding kept for a fixed tuple type)."""
+    dvx = (
+        (q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3) * a
+        + 2 * (q1 * q2 - q0 * q3) * b
+        + 2 * (q1 * q3 + q0 * q2) * c
+    )
+    dvy = (
+        2 * (q1 * q2 + q0 * q3) * a
+        + (q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3) * b
+        + 2 * (q2 * q3 - q0 * q1) * c
+    )
+    dvz = (
+        2 * (q1 * q3 - q0 * q2) * a
+        + 2 * (q2 * q3 + q0 * q1) * b
+        + (q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3) * c
+    )
+    g0x, g0y, g0z = _zonal(rx, ry, rz, gm, ar, j2, j3, j4)
+    h = 0.5 * dt
+    px = rx + h * (2.0 * vx + dvx + g0x * dt)
+    py = ry + h * (2.0 * vy + dvy + g0y * dt)
+    pz = rz + h * (2.0 * vz + dvz + g0z * dt)
+    g1x, g1y, g1z = _zonal(px, py, pz, gm, ar, j2, j3, j4)
+    v1x = vx + dvx + h * (g0x + g1x)
+    v1y = vy + dvy + h * (g0y + g1y)
+    v1z = vz + dvz + h * (g0z + g1z)
+    r1x = rx + h * (vx + v1x)
+    r1y = ry + h * (vy + v1y)
+    r1z = rz + h * (vz + v1z)
+    # rotation vector -> quaternion (as _rot.rotvec_quat)
+    ang = math.sqrt(t0 * t0 + t1 * t1 + t2 * t2)
+    if ang < 1e-8:
+        s = 0.5 - ang * ang / 48.0
+        e0 = 1.0 - ang * ang / 8.0
+    else:
+        s = math.sin(0.5 * ang) / ang
+        e0 = math.cos(0.5 * ang)
+    e1, e2, e3 = s * t0, s * t1, s * t2
+    n0 = q0 * e0 - q1 * e1 - q2 * e2 - q3 * e3
+    n1 = q0 * e1 + q1 * e0 + q2 * e3 - q3 * e2
+    n2 = q0 * e2 - q1 * e3 + q2 * e0 + q3 * e1
+    n3 = q0 * e3 + q1 * e2 - q2 * e1 + q3 * e0
+    nn = math.sqrt(n0 * n0 + n1 * n1 + n2 * n2 + n3 * n3)
+    if n0 < 0.0:
+        nn = -nn
+    gx, gy, gz = _zonal(r1x, r1y, r1z, gm, ar, j2, j3, j4)
+    return (r1x, r1y, r1z, v1x, v1y, v1z, n0 / nn, n1 / nn, n2 / nn, n3 / nn,
+            dvx, dvy, dvz, gx, gy, gz, 0.0, 0.0, 0.0)  # fmt: skip
+
+
+__all__ = ["strapdown_zonal"]
