@@ -89,7 +89,7 @@ def reference_path(know, env, plan, law, x0, rail):
     ``know`` flown by the flight software on the open-loop stage-1 program ``law`` in calm
     air, with the true state, from the pad position of ``x0`` with its own mass and lift-off
     time to its burnout: the ascent the program gives the nominal vehicle, its flight-path
-    angle and its thrust axis (pre-flight trajectory design, not a measurement).
+    angle and the program's thrust axis (pre-flight trajectory design, not a measurement).
     Its phase is not reported to the status observers."""
     from hylaunch.earth.wind import ConstantWind
     from hylaunch.mission import phases
@@ -111,10 +111,20 @@ def reference_path(know, env, plan, law, x0, rail):
     finally:
         phases.PHASE_OBSERVERS.extend(observers)
     traj = run.phases[-1].traj
-    yaw, pitch = traj.euler_rad[:, 0], traj.euler_rad[:, 1]  # body x axis in NED
-    body_x = np.column_stack([np.cos(pitch) * np.cos(yaw), np.cos(pitch) * np.sin(yaw),
-                              -np.sin(pitch)])  # fmt: skip
-    return path_from_samples(traj.alt_m, traj.v_ned, plan.azimuth_rad, body_x)
+    # the thrust axis: the program's command at each sample (the flown axis lags it in the
+    # kick by the autopilot's tracking error), in NED
+    from hylaunch.dynamics.eom import conditions
+    from hylaunch.gnc.guidance import local_axes
+
+    omega = env.planet.omega_eff
+    axis = []
+    for t, x, ph in zip(traj.t_s, traj.state, traj.phase, strict=True):
+        fc, _ = conditions(float(t), x, calm, str(ph))
+        d = law.command(float(t), x, fc, omega)[0]
+        up, north, east = local_axes(float(t), fc.lat_rad, fc.lon_rad, 0.0, omega)
+        axis.append((sum(d[i] * north[i] for i in range(3)), sum(d[i] * east[i] for i in range(3)),
+                     -sum(d[i] * up[i] for i in range(3))))  # fmt: skip
+    return path_from_samples(traj.alt_m, traj.v_ned, plan.azimuth_rad, axis)
 
 
 def _n(stack) -> int:
