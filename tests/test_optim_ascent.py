@@ -170,6 +170,12 @@ def test_hot_staging_drops_the_ignition_coast(delay_s):
             assert prob.phases[lk.phase_b].x0_lo[I_TAU] == 0.0
     # lift-off mass and one mass event per new stage
     assert len(prob.events) == 1 + 2 + 1
+    # the final-mass problem carries the file's payload changed by payload_delta_kg (the
+    # added payload is a parameter held at that value in every phase)
+    for dm in (0.0, -3.5):
+        p2 = build_problem(case, segs, guesses, x0, AscentOptions("final_mass",
+                           payload_delta_kg=dm))  # fmt: skip
+        assert all(ph.x_lo[I_P] == dm == ph.x_hi[I_P] for ph in p2.phases)
 
 
 def test_toml_writer_round_trip():

@@ -482,7 +482,7 @@ def build_problem(
     phases = []
     m_hi = 1.2 * float(x_start[I_M]) + 1000.0
     p_lo, p_hi = (-m_pay, 5.0 * m_pay + 200.0) if opt.objective == "payload" else (0.0, 0.0)
-    if opt.objective == "microgravity":
+    if opt.objective in ("microgravity", "final_mass"):
         p_lo = p_hi = opt.payload_delta_kg
     x_lo = [-2e7] * 6 + [1.0, 0.0, p_lo, 0.0]
     x_hi = [2e7] * 6 + [m_hi, 1e4, p_hi, math.radians(30.0)]

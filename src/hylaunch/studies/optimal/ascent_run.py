@@ -183,11 +183,13 @@ def guess_from_flight(
     return out
 
 
-def retimed(guesses, segs, m_start_kg: float) -> list[PhaseGuess]:
+def retimed(guesses, segs, m_start_kg: float, configurations=None) -> list[PhaseGuess]:
     """Another vehicle's per-phase guesses on this sequence: each phase's times mapped
     linearly onto its fixed start and end (a free start follows the previous phase's end,
     a free end keeps the guess's duration), the motor clock of a burning phase running with
-    the time from its start value, the masses scaled by the ratio of the lift-off masses."""
+    the time from its start value; the masses those of this vehicle's configurations at
+    that motor clock (``configurations``: the stack's, by each phase's ``conf``), else
+    scaled by the ratio of the lift-off masses."""
     out, prev = [], None
     k_m = m_start_kg / float(guesses[0].x[0, I_M])
     for g, s in zip(guesses, segs, strict=True):
@@ -198,7 +200,11 @@ def retimed(guesses, segs, m_start_kg: float) -> list[PhaseGuess]:
         x = np.array(g.x, float)
         if x[-1, I_TAU] > x[0, I_TAU]:  # burning: the clock runs with the time from its start
             x[:, I_TAU] = x[0, I_TAU] + (tn - tn[0])
-        x[:, I_M] *= k_m
+        if configurations is not None:
+            conf = configurations[s.conf]
+            x[:, I_M] = [conf.mass_at(max(float(tau), 0.0)) for tau in x[:, I_TAU]]
+        else:
+            x[:, I_M] *= k_m
         out.append(PhaseGuess(tn, x, np.array(g.u, float)))
         prev = b
     return out
@@ -289,7 +295,7 @@ def optimise_ascent(
             raise SimulationError(
                 f"initial guess: {len(guesses)} phases given, the sequence has {len(segs)}"
             )
-        guesses = retimed(guesses, segs, x_start[I_M])
+        guesses = retimed(guesses, segs, x_start[I_M], stack.configurations)
     if guesses is None:
         guesses = guess_from_flight(case, flight, segs, kick0, times=times)
         if options.objective == "payload":

@@ -177,15 +177,16 @@ def _guess_cases(case, path: Path):
         yield c, g
 
 
-def _optimum(case, path, options, sz, say, guesses=None):
+def _optimum(case, path, options, sz, say, guesses=None, flights=True):
     """The ascent optimum from ``guesses`` (a neighbouring design's optimum, re-timed) when
-    it converges from them, else from the first 6-DOF flight of :func:`_guess_cases` that
-    flies every phase the optimiser needs a guess for; (optimum, the case it started
-    from)."""
+    it converges from them, else (``flights``) from the first 6-DOF flight of
+    :func:`_guess_cases` that flies every phase the optimiser needs a guess for; (optimum,
+    the case it started from). Without a converged one, the last unconverged optimum."""
     from hylaunch.cases.launcher import fly_launcher
     from hylaunch.errors import SimulationError
     from hylaunch.studies.optimal.ascent_run import optimise_ascent
 
+    tried = None
     if guesses is not None:
         try:
             opt = optimise_ascent(case, None, options, meshes=(sz.optimum_mesh,),
@@ -196,11 +197,12 @@ def _optimum(case, path, options, sz, say, guesses=None):
                 raise
             say(f"    no guess from the previous optimum: {exc}")
         else:
-            if opt.success:
+            if opt.success or not flights:
                 return opt, case
+            tried = opt
             say(f"    from the previous optimum: {opt.status}; from 6-DOF flights ...")
     last = None
-    for c, g in _guess_cases(case, path):
+    for c, g in _guess_cases(case, path) if flights else ():
         try:
             flight = fly_launcher(g)
             return optimise_ascent(c, flight, options, meshes=(sz.optimum_mesh,),
@@ -213,6 +215,8 @@ def _optimum(case, path, options, sz, say, guesses=None):
                 f"    no guess from the 6-DOF flight with kick {g.plan.liftoff.kick_deg:g} deg, "
                 f"payload {g.config.payload.mass_kg:g} kg: {exc}"
             )
+    if tried is not None:
+        return tried, case
     raise SimulationError(f"optimal ascent: no usable 6-DOF guess flight ({last})")
 
 
@@ -227,6 +231,7 @@ def optimum_check(mission, model, x, real, work: Path, prefix: str, guidance=Non
     ``guesses``: that optimum's phases (:meth:`PhaseSolution.as_guess`), tried first."""
     from hylaunch.analysis.constraints import flight_constraints
     from hylaunch.cases.launcher import fly_launcher, load_launcher
+    from hylaunch.errors import SimulationError
     from hylaunch.io.config import read_toml
     from hylaunch.io.toml_write import toml_document
     from hylaunch.studies.ascent import result_margin
@@ -241,7 +246,7 @@ def optimum_check(mission, model, x, real, work: Path, prefix: str, guidance=Non
     env = case.environment
     c_last = real.isp_vac_s[-1] * G0
     m_burnout = float(model.evaluate(x)["m1_kg"][-1])
-    opt, delta = None, 0.0
+    opt, delta, flights = None, 0.0, True
     for dv in PAYLOAD_LADDER_M_S:
         delta = -m_burnout * (1.0 - math.exp(-dv / c_last))
         say(
@@ -250,10 +255,20 @@ def optimum_check(mission, model, x, real, work: Path, prefix: str, guidance=Non
             + ") ..."
         )
         options = AscentOptions(objective="final_mass", payload_delta_kg=delta)
-        opt, case = _optimum(case, path, options, sz, say, guesses)
+        try:
+            opt, case = _optimum(case, path, options, sz, say, guesses, flights)
+        except SimulationError as exc:  # no first guess: no optimum, nothing to calibrate
+            if str(exc).startswith("optimise:"):
+                raise
+            msg = " ".join(str(exc).split())
+            return FlightCheck(float(case.stack.liftoff_mass_kg), math.nan, math.nan, msg, 0,
+                               delta, math.nan, False, [], {}, converged=False), None  # fmt: skip
         say(f"    {opt.status}, {opt.iterations} iterations, {opt.solve_s:.0f} s")
         if opt.success:
             break
+        # a lighter payload does not change the guess flights: after a failed search,
+        # only the previous optimum's guess is tried again
+        flights = guesses is None
     dv_opt = margin_m_s(opt, c_last) if opt.success else math.nan
     losses = (
         calibrate(model, x, real, opt, env, case.stack.configurations[0].exit_area_m2, delta)

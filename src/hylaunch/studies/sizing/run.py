@@ -202,9 +202,10 @@ def size_vehicle(mission, work: Path, log: Callable[[str], None] | None = None,
             res.wall_s = time.perf_counter() - t0
             return res
         model = SizingModel(mission, lin, losses, v_circ)
-        if checks_left > 0 and not res.checks and losses.source == "default":
-            # the first calibration at the start design: the model's optimum with the
-            # built-in losses may not reach the orbit, which leaves no optimal ascent
+        if checks_left > 0 and not res.checks:
+            # the first calibration at the start design (the file's, or a previous
+            # sizing's, which flies): the model's optimum with losses calibrated elsewhere
+            # may not reach the orbit, which leaves no optimal ascent
             say(f"optimal ascent of the start design (lift-off {real.liftoff_kg:.1f} kg) ...")
             chk, cal = _check(mission, model, x, real, work, prefix, guidance, say, guesses)
             res.checks.append(chk)
@@ -288,7 +289,7 @@ def size_vehicle(mission, work: Path, log: Callable[[str], None] | None = None,
             break
         say(f"optimal ascent of the built design (lift-off {res.real.liftoff_kg:.1f} kg) ...")
         chk, cal = _check(mission, model, res.x, res.real, work, prefix, guidance, say, guesses)
-        guidance = chk.guidance
+        guidance = chk.guidance or guidance
         guesses = chk.guesses or guesses
         res.checks.append(chk)
         close = chk.converged and abs(chk.optimum_margin_m_s - sz.reserve_m_s) < CHECK_TOL_M_S
