@@ -176,12 +176,13 @@ class AutopilotTick:
             return None
         k, arrays, ds = kc
         last = getattr(self, "_d_used", None)
+        sv = self.servo
         u = np.array((
             *y[6:14].tolist(), *dI, *sI, *wI, 0.0 if shaped else 1.0,
             0.0 if last is None else 1.0, *(last if last is not None else (0.0, 0.0, 0.0)),
             t_motor, fc.qbar_Pa, fc.mach, fc.airspeed_m_s, fc.p_Pa, *self.integral,
             *getattr(self, "_sat", (False, False, False)), *rcs_max,
-            *(v for ds_ in self.servo for v in ds_), *self.delta_cmd, *self.rcs_carry,
+            *sv[0], *sv[1], *sv[2], *sv[3], *self.delta_cmd, *self.rcs_carry,
         ), dtype=float)  # fmt: skip
         o = fk.tick_kernel(u, k, *arrays, ds)
         if o[fk.O_STATUS] != 0.0:
@@ -199,7 +200,10 @@ class AutopilotTick:
         nt = int(v[fk.O_NT])
         taus = tuple(v[fk.O_TAU : fk.O_TAU + nt])
         dd = v[fk.O_DEF : fk.O_DEF + 20]
-        deltas = tuple((dd[4 * j], dd[4 * j + 1], dd[4 * j + 2], dd[4 * j + 3]) for j in range(nt))
+        rows = ((dd[0], dd[1], dd[2], dd[3]), (dd[4], dd[5], dd[6], dd[7]),
+                (dd[8], dd[9], dd[10], dd[11]), (dd[12], dd[13], dd[14], dd[15]),
+                (dd[16], dd[17], dd[18], dd[19]))  # fmt: skip
+        deltas = rows[:nt]
         e = v[fk.O_END : fk.O_END + 8]
         servo = [(e[0], e[1]), (e[2], e[3]), (e[4], e[5]), (e[6], e[7])]
         new_cmd = al.deflections_rad if vanes is not None else (0.0, 0.0, 0.0, 0.0)
