@@ -66,3 +66,30 @@ def test_filter_propagation_uses_the_compiled_step_for_zonal_gravity():
     a, b = filters
     assert np.array_equal(a.r, b.r) and np.array_equal(a.v, b.v) and np.array_equal(a.q, b.q)
     assert np.array_equal(a.a_I, b.a_I) and np.array_equal(a.P, b.P)
+
+
+def test_compiled_triad_measurement_is_the_reference_bit_for_bit():
+    """Invariant (reference implementation): for every preset (all error terms: range,
+    scale factor and non-linearity, misalignment, g-sensitivity, turn-on and Gauss-Markov
+    bias, random walk, quantisation), 3000 increments from 1e-8 to 3 rad and to 30 m/s,
+    at two intervals: the compiled measurement equals the Python reference's output, in-run
+    bias and quantisation remainder exactly (two units of the same seed, one measured each
+    way)."""
+    from hylaunch.gnc.navigation.imu_presets import IMU_PRESETS
+    from hylaunch.gnc.navigation.sensors import Imu
+
+    g = make_gravity("j2", WGS84)
+    for fn in IMU_PRESETS.values():
+        spec = fn(100.0)
+        a, b = Imu(spec, g, seed=3), Imu(spec, g, seed=3)
+        rng = np.random.default_rng(5)
+        for k in range(3000):
+            dt = 0.01 if k % 7 else 0.1
+            dth = rng.standard_normal(3) * 10.0 ** rng.uniform(-8.0, 0.5)
+            dv = rng.standard_normal(3) * 10.0 ** rng.uniform(-4.0, 1.5)
+            s = a.measure(0.01 * k, dt, dth, dv)
+            dv_ref = b._accel.measure_reference(dv, dt)
+            dth_ref = b._gyro.measure_reference(dth, dt, b.g_matrix @ dv)
+            assert np.array_equal(s.dv_B, dv_ref) and np.array_equal(s.dtheta_B, dth_ref)
+            for ta, tb in ((a._gyro, b._gyro), (a._accel, b._accel)):
+                assert np.array_equal(ta.b_run, tb.b_run) and np.array_equal(ta.carry, tb.carry)

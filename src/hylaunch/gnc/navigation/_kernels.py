@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 
 import numba
+import numpy as np
 
 from hylaunch.earth.gravity import zonal_accel
 
@@ -77,4 +78,36 @@ def strapdown_zonal(rx, ry, rz, vx, vy, vz, q0, q1, q2, q3, t0, t1, t2, a, b, c,
             dvx, dvy, dvz, gx, gy, gz, 0.0, 0.0, 0.0)  # fmt: skip
 
 
-__all__ = ["strapdown_zonal"]
+@numba.njit(cache=True)
+def triad_measure(u, dt, matrix, nonlinearity, lim, nonlinear, extra, has_extra, bias,
+                  b_run, gm_a, gm_w, gm_on, w6, rw_coef, rw_on, quantum, carry):  # fmt: skip
+    """One triad measurement (see :meth:`.sensors._Triad.measure`, the same operations in
+    the same order): the true increment u over dt [s], the turn-on error matrix and
+    non-linearity, the range over the interval ``lim`` (inf: none), the gyro's
+    g-sensitivity term ``extra``, the turn-on bias, the in-run bias ``b_run`` with its
+    Gauss-Markov coefficients (``gm_a``, ``gm_w``), the unit normal draws ``w6`` (in-run
+    bias, then random walk), the random-walk coefficient N sqrt(dt), the LSB and the
+    quantisation remainder.
+
+    Returns (y, b_run, carry): the measured increment and the new in-run bias and
+    remainder (new arrays)."""
+    if lim < math.inf:
+        u = np.minimum(np.maximum(u, -lim), lim)
+    y = np.dot(matrix, u)
+    if lim < math.inf and nonlinear:
+        y = y + nonlinearity * u * np.abs(u) / lim
+    if has_extra:
+        y = y + extra
+    if gm_on:
+        b_run = gm_a * b_run + gm_w * w6[0:3]
+    y = y + (bias + b_run) * dt
+    if rw_on:
+        y = y + rw_coef * w6[3:6]
+    if quantum > 0.0:
+        acc = y + carry
+        y = np.rint(acc / quantum) * quantum
+        carry = acc - y
+    return y, b_run, carry
+
+
+__all__ = ["strapdown_zonal", "triad_measure"]

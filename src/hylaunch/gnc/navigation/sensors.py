@@ -44,7 +44,11 @@ from typing import Any
 import numpy as np
 
 from hylaunch.errors import InputError
+from hylaunch.gnc.navigation._kernels import triad_measure
 from hylaunch.gnc.navigation._rot import dcm, skew
+
+_ZERO3 = np.zeros(3)
+_ZERO6 = np.zeros(6)
 
 
 @dataclass(frozen=True)
@@ -214,6 +218,33 @@ class _Triad:
         return self.errors.bias + self.b_run
 
     def measure(self, u: np.ndarray, dt: float, extra: np.ndarray | None = None) -> np.ndarray:
+        """The measured increment of the true increment u over dt [s] (``extra``: the gyro's
+        g-sensitivity term), by the compiled :func:`._kernels.triad_measure`: the same
+        operations and draws as :meth:`measure_reference`, bit for bit (test)."""
+        sp = self.spec
+        gm = sp.bias_instability > 0.0
+        rw = sp.random_walk > 0.0
+        w6 = self.rng.standard_normal(6) if gm or rw else _ZERO6
+        if gm and dt != self._dt:  # exact Gauss-Markov discretisation for this interval
+            a = math.exp(-dt / sp.bias_tau_s)
+            self._gm = (a, sp.bias_instability * math.sqrt(1.0 - a * a))
+            self._dt = dt
+        lim = sp.range * dt if sp.range < math.inf else math.inf
+        rw_coef = sp.random_walk * math.sqrt(dt) if rw else 0.0
+        e = self.errors
+        y, self.b_run, self.carry = triad_measure(
+            np.asarray(u, dtype=float), dt, e.matrix, e.nonlinearity, lim,
+            sp.scale_nonlinearity > 0.0, _ZERO3 if extra is None else extra,
+            extra is not None, e.bias, self.b_run, self._gm[0], self._gm[1], gm, w6, rw_coef,
+            rw, sp.quantum, self.carry,
+        )  # fmt: skip
+        return y
+
+    def measure_reference(
+        self, u: np.ndarray, dt: float, extra: np.ndarray | None = None
+    ) -> np.ndarray:
+        """The Python reference of :meth:`measure` (the error model of the module
+        docstring, term by term)."""
         sp = self.spec
         finite_range = sp.range < math.inf
         if finite_range:
