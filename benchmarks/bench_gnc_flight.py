@@ -9,7 +9,8 @@ split into plant, flight software, flight-loop bookkeeping and outputs.
   motion, Dormand-Prince stages) plus any step the Python plant takes instead;
 - flight software: the discrete components' updates (guidance, PEG, autopilot, servo and
   RCS models, allocation): Python glue around the compiled kernels of
-  :mod:`hylaunch.gnc._fsw_kernels` (servos, allocation, RCS PWM),
+  :mod:`hylaunch.gnc._fsw_kernels` (the whole autopilot tick in one call: errors, gain
+  schedule, PID, allocation, servos, RCS PWM),
   :mod:`hylaunch.gnc._schedule_kernels` (gain schedule),
   :mod:`hylaunch.gnc._peg_kernels` (the PEG predictor) and
   :mod:`hylaunch.gnc._guidance_kernels` (steering geometry);
