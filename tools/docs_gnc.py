@@ -398,6 +398,17 @@ def _no_stage2_fins(data):
     data["stage"][1].pop("fins", None)
 
 
+def _headwind(data):
+    """A 15 m/s wind blowing from 90 deg (east; against the eastward launch), as the
+    robustness benchmark sets it (the air moving towards 270 deg)."""
+    data.setdefault("environment", {})["wind"] = {"north_m_s": 0.0, "east_m_s": -15.0}
+
+
+def _headwind_open_loop(data):
+    _headwind(data)
+    data["gnc"]["path_time_constant_s"] = 0.0
+
+
 #: option shown in the tables -> (edit of the file's data, edit of the built GncParams)
 VARIANTS: dict[str, tuple] = {
     '`[gnc] control = "ideal"`, the rest as shipped': (_set("gnc", "control", "ideal"), None),
@@ -412,6 +423,10 @@ VARIANTS: dict[str, tuple] = {
         (_set("gnc", "q_alpha_limit_kPa_deg", 150.0), None),
     "`[guidance] kick_deg = 0.4132` (the ideal-loop file's kick)":
         (_set("guidance", "kick_deg", 0.4132), None),
+    "`[gnc] path_time_constant_s = 0` (stage 1 on its open-loop program)":
+        (_set("gnc", "path_time_constant_s", 0.0), None),
+    "a 15 m/s wind from 90 deg (`[environment.wind] east_m_s = -15`)": (_headwind, None),
+    "the same wind, `[gnc] path_time_constant_s = 0`": (_headwind_open_loop, None),
 }  # fmt: skip
 
 
@@ -501,18 +516,28 @@ def gnc_loop() -> dict[str, str]:
 
 def gnc_design() -> dict[str, str]:
     """The Table-1 file with each of its actuator-driven design choices undone, one per
-    flight (docs/gnc_loop.md): four flights."""
+    flight (docs/gnc_loop.md): five flights."""
     s, _ = fly(SEED)
     rows = [_flight_row("the file as shipped", s)]
-    for option in list(VARIANTS)[3:]:
+    for option in list(VARIANTS)[3:8]:
         rows.append(_flight_row(option, _variant(SEED, option)))
     return {"gnc_design.md": table(HEAD, rows) + _note(
         "gnc_design", f"{SEED} flown with the actuators by `hylaunch.cases.launcher.fly_launcher`"
         ", as shipped and with the one option of the row changed")}  # fmt: skip
 
 
+def gnc_wind() -> dict[str, str]:
+    """The Table-1 file in a 15 m/s headwind with its stage 1 closed on the trajectory (as
+    shipped) and on its open-loop program (docs/gnc_loop.md): two flights."""
+    rows = [_flight_row(o, _variant(SEED, o)) for o in list(VARIANTS)[8:]]
+    return {"gnc_wind.md": table(HEAD, rows) + _note(
+        "gnc_wind", f"{SEED} flown with the actuators by `hylaunch.cases.launcher.fly_launcher` "
+        "with the options of the row")}  # fmt: skip
+
+
 GNC_SLOW: dict[str, Callable[[], dict[str, str]]] = {
     "gnc_loop": gnc_loop,
     "gnc_design": gnc_design,
+    "gnc_wind": gnc_wind,
     **PEG_SLOW,
 }
