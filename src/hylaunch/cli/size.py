@@ -89,7 +89,7 @@ def size(
                            guidance=guidance, guess_file=guess_file)  # fmt: skip
     files = write_outputs(res, out, prefix)
     doc = summary_dict(res)
-    ok = res.feasible and (not res.checks or res.checks[-1].achieved)
+    ok = res.feasible and (not res.checks or (res.final_check or res.checks[-1]).achieved)
     if as_json:
         doc["written"] = {k: str(v) for k, v in files.items()}
         typer.echo(json.dumps(doc, indent=2, default=float))

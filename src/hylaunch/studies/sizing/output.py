@@ -75,7 +75,7 @@ def summary_dict(res) -> dict:
         "stage": stages,
     }
     if res.checks:
-        c = res.checks[-1]
+        c = res.final_check or res.checks[-1]
         out["optimum_3dof"] = {
             "margin_m_s": c.optimum_margin_m_s,
             "propellant_left_kg": c.optimum_margin_kg,

@@ -79,6 +79,7 @@ class SizingResult:
     designs: list = field(default_factory=list)
     guidance: dict | None = None
     calibrated: bool = False
+    final_check: FlightCheck | None = None  # the check of the returned design (else the last)
 
 
 def build_point(mission, x: np.ndarray, work: Path, prefix: str):
@@ -188,6 +189,7 @@ def size_vehicle(mission, work: Path, log: Callable[[str], None] | None = None,
     res = SizingResult(mission, x, [], None, {}, losses)
     checks_left = sz.fly_checks if fly else 0
     v_cap = violation_cap(sz.reserve_m_s)
+    confirmed = None
     guesses = _guesses_of(guess_file, sz, say) if fly and guess_file is not None else None
     k = 0
     while True:
@@ -214,6 +216,8 @@ def size_vehicle(mission, work: Path, log: Callable[[str], None] | None = None,
                 guidance, losses, res.losses = chk.guidance, cal, cal
                 model = SizingModel(mission, lin, losses, v_circ)
                 checks_left -= 1
+                if _close(chk, sz):
+                    confirmed = (x.copy(), real, path, designs, model, chk, cal)
         for _ in range(sz.outer_iterations):
             k += 1
             here = model.evaluate(x)
@@ -292,8 +296,11 @@ def size_vehicle(mission, work: Path, log: Callable[[str], None] | None = None,
         guidance = chk.guidance or guidance
         guesses = chk.guesses or guesses
         res.checks.append(chk)
-        close = chk.converged and abs(chk.optimum_margin_m_s - sz.reserve_m_s) < CHECK_TOL_M_S
+        close = _close(chk, sz)
         res.calibrated = close
+        if close:
+            confirmed = (res.x.copy(), res.real, res.launcher_path, res.designs, model, chk,
+                         losses)  # fmt: skip
         if close or checks_left <= 0 or cal is None:
             if cal is None:
                 res.reason = (res.reason + "; " if res.reason else "") + (
@@ -304,6 +311,21 @@ def size_vehicle(mission, work: Path, log: Callable[[str], None] | None = None,
         losses = cal
         res.losses = losses
         x = res.x
+    last = res.checks[-1] if res.checks else None
+    if last is not None and not res.calibrated and confirmed is not None:
+        # the model's next design is not confirmed by its optimal ascent: keep the last
+        # design that is (its margin the reserve within the tolerance), and say so
+        res.x, res.real, res.launcher_path, res.designs, m_ok, chk, losses = confirmed
+        m_ok = SizingModel(mission, m_ok.lin, losses, v_circ)
+        res.model, res.feasible = m_ok.evaluate(res.x), not m_ok.violated(res.x)
+        res.losses, res.final_check, res.calibrated, res.converged = losses, chk, True, False
+        guidance = chk.guidance or guidance
+        why = (f"margin {last.optimum_margin_m_s:+.0f} m/s" if last.converged
+               else f"no converged optimal ascent: {last.optimum_status}")  # fmt: skip
+        res.reason = (
+            f"the model's next design ({last.liftoff_kg:.1f} kg) is not confirmed by its "
+            f"optimal ascent ({why}); kept the last confirmed design"
+        )
     res.values = SizingModel(mission, res_lin(res), losses, v_circ).values(res.x)
     res.wall_s = time.perf_counter() - t0
     res.guidance = guidance
@@ -333,6 +355,11 @@ def _guesses_of(path: Path, sz, say):
         return None
     say(f"  {opt.status}, {opt.iterations} iterations, {opt.solve_s:.0f} s")
     return [ph.as_guess() for ph in opt.solutions[-1].phases] if opt.success else None
+
+
+def _close(chk, sz) -> bool:
+    """The optimal ascent converged with its margin the reserve within CHECK_TOL_M_S."""
+    return chk.converged and abs(chk.optimum_margin_m_s - sz.reserve_m_s) < CHECK_TOL_M_S
 
 
 def _check(mission, model, x, real, work, prefix, guidance, say, guesses=None):
