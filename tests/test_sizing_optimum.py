@@ -156,3 +156,33 @@ def test_optimum_check_on_the_shipped_400km_design(tmp_path):
     s = chk.summary
     assert s["perigee_km"] == pytest.approx(400.0, abs=10.0)
     assert s["apogee_km"] == pytest.approx(400.0, abs=10.0)
+
+
+def test_secant_losses_reproduce_both_calibrations(tmp_path):
+    """Invariant of Broyden's secant update of L_0: the model with the updated losses
+    gives the margin calibrated at the new point (the gradient term vanishes there) and the
+    margin the previous calibration gave at its point, to rounding; without a previous
+    point the losses are unchanged."""
+    from dataclasses import replace
+
+    from hylaunch.studies.sizing.model import secant_losses
+
+    tpl = (ROOT / "examples" / "seed_launcher_400km.toml").as_posix()
+    text = (
+        f'kind = "sizing"\nname = "t"\nlauncher_template = "{tpl}"\n[payload]\nmass_kg = 10.0\n'
+        "[orbit]\naltitude_km = 400.0\ninclination_deg = 45.0\n[sizing]\nreserve_m_s = 50\n"
+        + "".join(HYBRID.format(mp=mp, tb=tb) for mp, tb in ((900, 80), (300, 100), (100, 120)))
+    )
+    (tmp_path / "m.toml").write_text(text)
+    m = load_sizing_mission(tmp_path / "m.toml")
+    xa = np.array([v.start for v in m.variables()], float)
+    xb = xa * np.array([0.9, 1.1, 1.05])
+    lin = Linearisation(xb, 0.15 * xb, 0.15 * np.eye(3), np.ones(3), np.ones(3), 10.0, 0.0, 3)
+    prev = LossModel((7.0, 3.0, 1.0), 800.0, 3e4, "a", tuple(xa), -12.0)
+    new = LossModel((6.0, 3.5, 1.0), 900.0, 3e4, "b", tuple(xb), 4.0)
+    model = SizingModel(m, lin, new, 7669.0)
+    upd = secant_losses(new, prev, model, model.lo, model.hi)
+    got = SizingModel(m, lin, upd, 7669.0)
+    assert got.evaluate(xa)["margin_m_s"] == pytest.approx(-12.0, abs=1e-6)
+    assert got.evaluate(xb)["margin_m_s"] == pytest.approx(model.evaluate(xb)["margin_m_s"])
+    assert secant_losses(new, replace(prev, x0=()), model, model.lo, model.hi) == new

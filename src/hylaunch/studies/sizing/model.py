@@ -47,7 +47,7 @@ class LossModel:
     """Ascent losses of the delta-v requirement (SI).
 
     gravity_m_s2 : g_k, mean g sin(gamma) over each burn [m/s^2]
-    other_m_s : L_0, drag + steering + coasts - Earth rotation [m/s]
+    other_m_s : L_0, drag + steering + coasts - Earth rotation [m/s], at x0
     p_amb_eff_Pa : mean ambient pressure of the first stage's back-pressure loss [Pa]
     source : "default" or what it was calibrated on
     """
@@ -56,6 +56,16 @@ class LossModel:
     other_m_s: float
     p_amb_eff_Pa: float
     source: str = "default"
+    x0: tuple = ()  # design the losses were calibrated at (SI variables; () for the defaults)
+    margin0_m_s: float = 0.0  # the model's margin there, as calibrated [m/s]
+    other_grad: tuple = ()  # dL_0/dx [m/s per unit of each variable] (secant; () for none)
+
+    def other_at(self, x) -> float:
+        """L_0 at the design ``x`` [m/s]: L_0 + grad . (x - x0) (constant without a
+        gradient)."""
+        if not self.other_grad:
+            return self.other_m_s
+        return self.other_m_s + float(np.dot(self.other_grad, np.asarray(x) - self.x0))
 
 
 def default_losses(n_stages: int) -> LossModel:
@@ -126,7 +136,7 @@ class SizingModel:
         tb = np.array([vals[k]["burn_time_s"] for k in range(n)])
         grav = float(np.dot(self.losses.gravity_m_s2, tb))
         s = self.mission.spec.sizing
-        need = self.v_circ + grav + self.losses.other_m_s + s.reserve_m_s
+        need = self.v_circ + grav + self.losses.other_at(x) + s.reserve_m_s
         margin = float(dv.sum()) - need
         f_vac = G0 * isp * P / tb
         f_sl = f_vac[0] - ATM * ae * P[0] / tb[0]
@@ -248,4 +258,31 @@ def circular_speed_m_s(altitude_m: float) -> float:
     return math.sqrt(WGS84.gm_m3_s2 / (WGS84.a_m + altitude_m))
 
 
-__all__ = ["Linearisation", "LossModel", "SizingModel", "circular_speed_m_s", "default_losses"]
+def secant_losses(new: LossModel, prev: LossModel, model_new, lo, hi) -> LossModel:
+    """``new`` (calibrated at new.x0) with the L_0 gradient of Broyden's rank-one secant
+    update (Broyden, Math. Comp. 19, 1965), in the variables scaled by their ranges
+    [lo, hi]: the smallest change of ``prev``'s gradient that makes the model with ``new``
+    (``model_new``, its Jacobian at new.x0) reproduce the margin ``prev`` was calibrated to
+    at prev.x0. The loss that the design's stage split moves (drag, steering and gravity
+    not in the burn-time term) then enters the model's gradients. Unchanged without a
+    previous calibration point or with a step below 1e-6 of the ranges."""
+    from dataclasses import replace as _replace
+
+    if not prev.x0 or not new.x0:
+        return new
+    span = np.asarray(hi, float) - np.asarray(lo, float)
+    xa, xb = np.asarray(prev.x0, float), np.asarray(new.x0, float)
+    dz = (xa - xb) / span
+    if float(dz @ dz) < 1e-12:
+        return new
+    g_prev = np.asarray(prev.other_grad, float) * span if prev.other_grad else np.zeros(len(dz))
+    flat = SizingModel(model_new.mission, model_new.lin, _replace(new, other_grad=()),
+                       model_new.v_circ)  # fmt: skip
+    m0 = flat.evaluate(xa)["margin_m_s"]  # with L_0 held at its value at new.x0
+    want = m0 - prev.margin0_m_s  # = grad . (xa - xb)
+    g = g_prev + (want - g_prev @ dz) * dz / float(dz @ dz)
+    return _replace(new, other_grad=tuple(float(v) for v in g / span))
+
+
+__all__ = ["Linearisation", "LossModel", "SizingModel", "circular_speed_m_s", "default_losses",
+           "secant_losses"]  # fmt: skip

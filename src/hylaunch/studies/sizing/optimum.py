@@ -144,7 +144,11 @@ def calibrate(model, x, real, opt, env, exit_area_m2: float, payload_delta_kg: f
     c_last = real.isp_vac_s[-1] * G0
     other = e0["margin_m_s"] + reserve - margin_m_s(opt, c_last)
     src = "3-DOF optimum" + (f" (payload {payload_delta_kg:+.2f} kg)" if payload_delta_kg else "")
-    return LossModel(tuple(float(v) for v in g), float(other), p_eff, src)
+    # the margin at x as calibrated, at the mission's payload (the model's Jacobian there)
+    cal = LossModel(tuple(float(v) for v in g), float(other), p_eff, src,
+                    tuple(float(v) for v in x))  # fmt: skip
+    m_here = SizingModel(model.mission, model.lin, cal, model.v_circ).evaluate(x)["margin_m_s"]
+    return replace(cal, margin0_m_s=float(m_here))
 
 
 def _light(case, path: Path, fraction: float):

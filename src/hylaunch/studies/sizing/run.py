@@ -34,6 +34,7 @@ from hylaunch.studies.sizing.model import (
     SizingModel,
     circular_speed_m_s,
     default_losses,
+    secant_losses,
 )
 from hylaunch.studies.sizing.optimum import FlightCheck, optimum_check
 from hylaunch.studies.sizing.vehicle import RealPoint, build_vehicle, real_point
@@ -308,8 +309,12 @@ def size_vehicle(mission, work: Path, log: Callable[[str], None] | None = None,
                 )
             break
         checks_left -= 1
-        losses = cal
+        losses = secant_losses(cal, losses, SizingModel(mission, model.lin, cal, v_circ),
+                               model.lo, model.hi)  # fmt: skip
         res.losses = losses
+        if losses.other_grad:
+            g_s = np.linalg.norm(np.asarray(losses.other_grad) * (model.hi - model.lo))
+            say(f"  L_0 secant update: |dL_0/dz| {g_s:.0f} m/s over the scaled ranges")
         x = res.x
     last = res.checks[-1] if res.checks else None
     if last is not None and not res.calibrated and confirmed is not None:
