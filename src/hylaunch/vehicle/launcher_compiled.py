@@ -180,6 +180,7 @@ class LauncherFastPath:
         self._rail = (0.0, 0.0, 0.0) if rail_dir_E is None else tuple(rail_dir_E)
         self._has_rail = rail_dir_E is not None
         self._cmd_key = None
+        self._cmd_sig = None
         self._cmd = None
 
     def commands(self, commands: Mapping[str, Any]):
@@ -187,8 +188,19 @@ class LauncherFastPath:
         per mapping object), or None when the held command has no compiled form."""
         if commands is self._cmd_key:
             return self._cmd
-        self._cmd_key, self._cmd = (
+        # a new mapping with the same plant inputs (a guidance tick): the same arrays
+        get = commands.get
+        phase = get("phase", "flight") if self._has_rail else None
+        sig = (get("act"), get("mass_flow_kg_s", 0.0), get("control_force_B"),
+               get("control_moment_B"), phase)  # fmt: skip
+        last = self._cmd_sig
+        if (last is not None and sig[0] is last[0] and sig[1] == last[1] and sig[2] is last[2]
+                and sig[3] is last[3] and sig[4] == last[4]):  # fmt: skip
+            self._cmd_key = commands
+            return self._cmd
+        self._cmd_key, self._cmd_sig, self._cmd = (
             commands,
+            sig,
             _command_arrays(commands, self._hardware, self._rail if self._has_rail else None),
         )
         return self._cmd
