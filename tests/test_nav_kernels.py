@@ -93,3 +93,33 @@ def test_compiled_triad_measurement_is_the_reference_bit_for_bit():
             assert np.array_equal(s.dv_B, dv_ref) and np.array_equal(s.dtheta_B, dth_ref)
             for ta, tb in ((a._gyro, b._gyro), (a._accel, b._accel)):
                 assert np.array_equal(ta.b_run, tb.b_run) and np.array_equal(ta.carry, tb.carry)
+
+
+def test_compiled_increments_are_the_reference_bit_for_bit():
+    """Invariant (reference implementation): on 3000 random pairs of plant states (rotation
+    increments from 1e-13 rad, below the small-angle switch, to 0.3 rad; either sign of the
+    quaternion) the compiled increments equal :func:`.sensors.ideal_increments` exactly, and
+    an IMU on a zonal model takes the compiled path."""
+    from hylaunch.gnc.navigation._kernels import increments_zonal
+    from hylaunch.gnc.navigation._rot import qmul, rotvec_quat
+    from hylaunch.gnc.navigation.imu_presets import hg1700
+    from hylaunch.gnc.navigation.sensors import Imu, ideal_increments
+
+    g = make_gravity("j2", WGS84)
+    assert Imu(hg1700(), g, seed=1)._zonal is not None
+    rng = np.random.default_rng(2)
+    for _ in range(3000):
+        r = rng.standard_normal(3)
+        r *= rng.uniform(6.3e6, 7.0e6) / np.linalg.norm(r)
+        v = 3000.0 * rng.standard_normal(3)
+        q = qnormalize(rng.standard_normal(4))
+        dt = float(rng.choice([0.01, 0.1]))
+        q1 = qnormalize(
+            qmul(q, rotvec_quat(rng.standard_normal(3) * 10.0 ** rng.uniform(-13, -0.5)))
+        )
+        q1 = -q1 if rng.uniform() < 0.3 else q1
+        x0 = np.concatenate([r, v, q, rng.standard_normal(3), [100.0]])
+        x1 = np.concatenate([r + v * dt, v + rng.standard_normal(3), q1, np.zeros(3), [99.0]])
+        a = ideal_increments(0.0, x0, dt, x1, g)
+        b = increments_zonal(x0, x1, dt, g.gm, g.a, g.j2, g.j3, g.j4)
+        assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])

@@ -110,4 +110,38 @@ def triad_measure(u, dt, matrix, nonlinearity, lim, nonlinear, extra, has_extra,
     return y, b_run, carry
 
 
-__all__ = ["strapdown_zonal", "triad_measure"]
+@numba.njit(cache=True)
+def increments_zonal(x0, x1, dt, gm, ar, j2, j3, j4):
+    """Error-free IMU increments between two plant states (see
+    :func:`.sensors.ideal_increments`, the same operations in the same order) with the zonal
+    gravity: (dtheta_B [rad], dv_B [m/s]) over dt [s]."""
+    a0, a1, a2, a3 = x0[6], x0[7], x0[8], x0[9]
+    b0, b1, b2, b3 = x1[6], x1[7], x1[8], x1[9]
+    w = a0 * b0 + a1 * b1 + a2 * b2 + a3 * b3
+    x = a0 * b1 - a1 * b0 - a2 * b3 + a3 * b2
+    y = a0 * b2 + a1 * b3 - a2 * b0 - a3 * b1
+    z = a0 * b3 - a1 * b2 + a2 * b1 - a3 * b0
+    if w < 0.0:
+        w, x, y, z = -w, -x, -y, -z
+    sn = math.sqrt(x * x + y * y + z * z)
+    k = 2.0 * math.atan2(sn, w) / sn if sn > 1e-12 else 2.0 / max(w, 1e-300)
+    dth = np.array([k * x, k * y, k * z])
+    g0 = _zonal(x0[0], x0[1], x0[2], gm, ar, j2, j3, j4)
+    g1 = _zonal(x1[0], x1[1], x1[2], gm, ar, j2, j3, j4)
+    h = 0.5 * dt
+    dv_i = x1[3:6] - x0[3:6] - h * np.array([g0[0] + g1[0], g0[1] + g1[1], g0[2] + g1[2]])
+    q0, q1, q2, q3 = a0, a1, a2, a3
+    c = np.empty((3, 3))
+    c[0, 0] = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
+    c[0, 1] = 2 * (q1 * q2 + q0 * q3)
+    c[0, 2] = 2 * (q1 * q3 - q0 * q2)
+    c[1, 0] = 2 * (q1 * q2 - q0 * q3)
+    c[1, 1] = q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3
+    c[1, 2] = 2 * (q2 * q3 + q0 * q1)
+    c[2, 0] = 2 * (q1 * q3 + q0 * q2)
+    c[2, 1] = 2 * (q2 * q3 - q0 * q1)
+    c[2, 2] = q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
+    return dth, np.dot(c, dv_i)
+
+
+__all__ = ["increments_zonal", "strapdown_zonal", "triad_measure"]

@@ -44,7 +44,7 @@ from typing import Any
 import numpy as np
 
 from hylaunch.errors import InputError
-from hylaunch.gnc.navigation._kernels import triad_measure
+from hylaunch.gnc.navigation._kernels import increments_zonal, triad_measure
 from hylaunch.gnc.navigation._rot import dcm, skew
 
 _ZERO3 = np.zeros(3)
@@ -298,6 +298,10 @@ class Imu:
         self._gyro = _Triad(spec.gyro, rng)
         self._accel = _Triad(spec.accel, rng)
         self.g_matrix = spec.g_sensitivity * rng.standard_normal((3, 3))
+        from hylaunch.earth.gravity import ZonalGravity
+
+        g = gravity
+        self._zonal = (g.gm, g.a, g.j2, g.j3, g.j4) if isinstance(g, ZonalGravity) else None
         self._prev: tuple[float, np.ndarray] | None = None
         self._queue: deque[ImuSample] = deque()
 
@@ -338,7 +342,10 @@ class Imu:
         x = np.asarray(x, dtype=float)
         if self._prev is not None and t > self._prev[0]:
             t0, x0 = self._prev
-            dth, dv = ideal_increments(t0, x0, t, x, self.gravity)
+            if self._zonal is not None:  # compiled, bit-identical to ideal_increments
+                dth, dv = increments_zonal(x0, x, t - t0, *self._zonal)
+            else:
+                dth, dv = ideal_increments(t0, x0, t, x, self.gravity)
             self._queue.append(self.measure(t, t - t0, dth, dv))
         self._prev = (t, x.copy())
         out = []
