@@ -6,6 +6,10 @@ navigation tick.
     python benchmarks/bench_nav_loop.py [FILE] [--configs hg1700:gps hg1700:gps:biases ...]
 
 A configuration is IMU:aid,aid[:filter_states] (the filter's IMU states, default "full").
+``--python-reference`` flies each configuration a second time on the Python reference of
+the compiled navigation kernels (the IMU's increments and triad measurement, the filter's
+strapdown step: :mod:`hylaunch.gnc.navigation._kernels`) and says whether the two
+summaries are identical.
 The per-sample cost is meaningful for a flight that ends where the true-state one does
 (the end time and outcome are printed). One run each, after a warm-up flight; the machine
 is shared, so CPU (not wall) time is reported and repeated runs differ by 10-20 %.
@@ -16,6 +20,7 @@ from __future__ import annotations
 import argparse
 import time
 import tomllib
+from contextlib import contextmanager
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -41,6 +46,8 @@ def main(argv=None) -> int:
     ap.add_argument("file", nargs="?", default=str(ROOT / "examples" / "seed_launcher.toml"))
     ap.add_argument("--configs", nargs="+", default=["hg1700:gps"],
                     help="IMU:aid,aid (e.g. sbg:magnetometer,radio_altimeter)")  # fmt: skip
+    ap.add_argument("--python-reference", action="store_true",
+                    help="also fly each configuration on the Python reference paths")  # fmt: skip
     a = ap.parse_args(argv)
     path = Path(a.file)
     # a first flight compiles and warms the caches; it is not counted
@@ -58,11 +65,49 @@ def main(argv=None) -> int:
         states = parts[2] if len(parts) > 2 else "full"
         nav = {"mode": "ins", "imu": imu, "aids": [x for x in aids.split(",") if x], "seed": 1,
                "filter_states": states}  # fmt: skip
-        cpu, s, n = fly(path, nav)
-        per = (cpu - cpu0) / n * 1e6 if n else float("nan")
-        print(f"{s['navigation']:44s} {states:>7s} {cpu:8.1f} {cpu - cpu0:+8.1f} {n:12d} "
-              f"{per:10.0f} {s['insertion_time_s']:7.0f}  {s.get('outcome')}")  # fmt: skip
+        runs = [("", False), (" (Python reference)", True)] if a.python_reference else [("", False)]
+        summaries = []
+        for tag, ref in runs:
+            with _python_reference(ref):
+                cpu, s, n = fly(path, nav)
+            summaries.append(s)
+            per = (cpu - cpu0) / n * 1e6 if n else float("nan")
+            end = s["insertion_time_s"]
+            print(f"{s['navigation'] + tag:44s} {states:>7s} {cpu:8.1f} {cpu - cpu0:+8.1f} "
+                  f"{n:12d} {per:10.0f} {end:7.0f}  {s.get('outcome')}")  # fmt: skip
+        if len(summaries) == 2:
+            keys = ("perigee_km", "apogee_km", "insertion_time_s", "nav_position_error_m",
+                    "nav_velocity_error_m_s", "nav_attitude_error_deg")  # fmt: skip
+            same = all(summaries[0].get(k) == summaries[1].get(k) for k in keys)
+            print(f"  compiled and Python reference summaries identical: {same}")
     return 0
+
+
+@contextmanager
+def _python_reference(on: bool):
+    """With ``on``, the navigation's Python reference paths instead of its compiled kernels:
+    the IMU's ideal increments and triad measurement, the filter's strapdown step."""
+    if not on:
+        yield
+        return
+    from hylaunch.gnc.navigation import ekf, sensors
+
+    saved = (sensors.Imu.__init__, ekf.ErrorStateEKF.__init__, sensors._Triad.measure)
+
+    def imu_init(self, *args, **kw):
+        saved[0](self, *args, **kw)
+        self._zonal = None
+
+    def ekf_init(self, *args, **kw):
+        saved[1](self, *args, **kw)
+        self._zonal = None
+
+    sensors.Imu.__init__, ekf.ErrorStateEKF.__init__ = imu_init, ekf_init
+    sensors._Triad.measure = sensors._Triad.measure_reference
+    try:
+        yield
+    finally:
+        sensors.Imu.__init__, ekf.ErrorStateEKF.__init__, sensors._Triad.measure = saved
 
 
 if __name__ == "__main__":
