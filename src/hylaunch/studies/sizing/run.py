@@ -217,7 +217,7 @@ def size_vehicle(mission, work: Path, log: Callable[[str], None] | None = None,
                 guidance, losses, res.losses = chk.guidance, cal, cal
                 model = SizingModel(mission, lin, losses, v_circ)
                 checks_left -= 1
-                if _close(chk, sz):
+                if _meets(chk, sz):
                     confirmed = (x.copy(), real, path, designs, model, chk, cal)
         for _ in range(sz.outer_iterations):
             k += 1
@@ -299,7 +299,7 @@ def size_vehicle(mission, work: Path, log: Callable[[str], None] | None = None,
         res.checks.append(chk)
         close = _close(chk, sz)
         res.calibrated = close
-        if close:
+        if _meets(chk, sz):
             confirmed = (res.x.copy(), res.real, res.launcher_path, res.designs, model, chk,
                          losses)  # fmt: skip
         if close or checks_left <= 0 or cal is None:
@@ -323,20 +323,22 @@ def size_vehicle(mission, work: Path, log: Callable[[str], None] | None = None,
         res.x, res.real, res.launcher_path, res.designs, m_ok, chk, losses = confirmed
         m_ok = SizingModel(mission, m_ok.lin, losses, v_circ)
         res.model, res.feasible = m_ok.evaluate(res.x), not m_ok.violated(res.x)
-        res.losses, res.final_check, res.calibrated, res.converged = losses, chk, True, False
+        res.losses, res.final_check, res.converged = losses, chk, False
+        res.calibrated = _close(chk, sz)
         guidance = chk.guidance or guidance
         why = (f"margin {last.optimum_margin_m_s:+.0f} m/s" if last.converged
                else f"no converged optimal ascent: {last.optimum_status}")  # fmt: skip
         res.reason = (
             f"the model's next design ({last.liftoff_kg:.1f} kg) is not confirmed by its "
-            f"optimal ascent ({why}); kept the last confirmed design"
+            f"optimal ascent ({why}); kept the last design whose optimal ascent meets the "
+            f"reserve (margin {chk.optimum_margin_m_s:+.0f} m/s)"
         )
     res.values = SizingModel(mission, res_lin(res), losses, v_circ).values(res.x)
     res.wall_s = time.perf_counter() - t0
     res.guidance = guidance
     if res.checks and not res.calibrated:
         res.converged = False
-        c = res.checks[-1]
+        c = res.final_check or res.checks[-1]
         res.reason = (res.reason + "; " if res.reason else "") + (
             f"the optimal ascent's margin {c.optimum_margin_m_s:+.0f} m/s is not within "
             f"{CHECK_TOL_M_S:g} m/s of the {sz.reserve_m_s:g} m/s reserve after "
@@ -360,6 +362,11 @@ def _guesses_of(path: Path, sz, say):
         return None
     say(f"  {opt.status}, {opt.iterations} iterations, {opt.solve_s:.0f} s")
     return [ph.as_guess() for ph in opt.solutions[-1].phases] if opt.success else None
+
+
+def _meets(chk, sz) -> bool:
+    """The optimal ascent converged with at least the reserve (less CHECK_TOL_M_S)."""
+    return chk.converged and chk.optimum_margin_m_s > sz.reserve_m_s - CHECK_TOL_M_S
 
 
 def _close(chk, sz) -> bool:
