@@ -41,6 +41,12 @@ from scipy.optimize import minimize
 from hylaunch.studies.sizing.vehicle import ATM, exit_area_per_flow, model_isp_s
 from hylaunch.units import G0
 
+#: relative distance of each variable from the losses' calibration point within which a
+#: step may go: the losses of the optimal ascent change by 100 m/s or more between designs
+#: a few percent apart in their stage split, which neither the burn-time term nor the
+#: secant gradient of L_0 follows further out; the next calibration moves the box
+LOSS_TRUST = 0.05
+
 
 @dataclass(frozen=True)
 class LossModel:
@@ -220,6 +226,10 @@ class SizingModel:
         |x - x0| <= trust x0 (and the variables' bounds). Returns (x, scipy result)."""
         lo = np.maximum(self.lo, x0 * (1.0 - trust))
         hi = np.minimum(self.hi, x0 * (1.0 + trust))
+        if self.losses.x0:  # calibrated losses hold near their calibration point only
+            xc = np.asarray(self.losses.x0, float)
+            lo = np.minimum(np.maximum(lo, xc * (1.0 - LOSS_TRUST)), x0)
+            hi = np.maximum(np.minimum(hi, xc * (1.0 + LOSS_TRUST)), x0)
         span = self.hi - self.lo
         m_ref = max(self.evaluate(x0)["liftoff_kg"], 1.0)
 
