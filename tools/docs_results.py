@@ -224,7 +224,8 @@ def aero_checks() -> dict[str, str]:
 SIZED = "examples/sized"
 #: the commands that wrote the shipped sizing results (``hylaunch size`` with its 6-DOF
 #: checks takes minutes; the trade, hours)
-SIZE_400 = ("size", f"{EX}/missions/size_400km.toml", "--out", f"{SIZED}/400km")
+SIZE_400 = ("size", f"{EX}/missions/size_400km.toml", "--losses", f"{SIZED}/400km/summary.toml",
+            "--out", f"{SIZED}/400km")  # fmt: skip
 SIZE_350 = ("size", f"{EX}/missions/size_350km.toml", "--losses",
             f"{SIZED}/400km/summary.toml", "--no-fly")  # fmt: skip
 
