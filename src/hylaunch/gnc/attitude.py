@@ -12,10 +12,11 @@ rotational equation (see :mod:`hylaunch.dynamics.eom`)
     I omega' = M - omega x (I omega) - I' omega - mdot r_e x (omega x r_e)
 
 gives M = I alpha + omega x (I omega) + I' omega + mdot r_e x (omega x r_e). The control
-moment is M minus the aerodynamic (and thrust) moment. This is the "attitude tracked
-ideally" of issue 5: unlimited, instantaneous torque, no actuator or sensor model (the
-closed-loop GNC issue replaces it). The rotational dynamics are still integrated in full
-6-DOF; the tracking error and the control moment needed are reported.
+moment is M minus the aerodynamic (and thrust) moment. This is attitude tracked ideally:
+unlimited, instantaneous torque, no actuator or sensor model (``[gnc] control = "ideal"``,
+a comparison against the flight software with its actuators). The rotational dynamics are
+still integrated in full 6-DOF; the tracking error and the control moment needed are
+reported.
 
 The attitude error is the small rotation of the body from the commanded frame,
 phi_B = 1/2 (b2.c3 - b3.c2, b3.c1 - b1.c3, b1.c2 - b2.c1), with b_i the body axes and c_i
