@@ -186,3 +186,21 @@ def test_secant_losses_reproduce_both_calibrations(tmp_path):
     assert got.evaluate(xa)["margin_m_s"] == pytest.approx(-12.0, abs=1e-6)
     assert got.evaluate(xb)["margin_m_s"] == pytest.approx(model.evaluate(xb)["margin_m_s"])
     assert secant_losses(new, replace(prev, x0=()), model, model.lo, model.hi) == new
+
+
+def test_a_lighter_payload_optimum_does_not_confirm_a_design():
+    """Regression of the confirmation rule: an optimum solved with a lighter payload (the
+    retry of a design short of the orbit) never confirms a design, whatever its margin;
+    with the mission's payload, a margin within the tolerance of the reserve does."""
+    from hylaunch.studies.sizing.run import CHECK_TOL_M_S, _close, _meets
+
+    sz = SimpleNamespace(reserve_m_s=50.0)
+
+    def chk(margin, delta):
+        return O.FlightCheck(4700.0, margin, 2.0, "Solve_Succeeded", 30, delta, margin, True,
+                             [], {})  # fmt: skip
+
+    assert _close(chk(55.0, 0.0), sz) and _meets(chk(55.0, 0.0), sz)
+    assert _meets(chk(120.0, 0.0), sz) and not _close(chk(120.0, 0.0), sz)
+    assert not _meets(chk(50.0 - CHECK_TOL_M_S - 1.0, 0.0), sz)
+    assert not _meets(chk(112.0, -5.5), sz) and not _close(chk(50.0, -5.5), sz)

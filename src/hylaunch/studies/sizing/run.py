@@ -365,13 +365,17 @@ def _guesses_of(path: Path, sz, say):
 
 
 def _meets(chk, sz) -> bool:
-    """The optimal ascent converged with at least the reserve (less CHECK_TOL_M_S)."""
-    return chk.converged and chk.optimum_margin_m_s > sz.reserve_m_s - CHECK_TOL_M_S
+    """The optimal ascent with the mission's payload converged with at least the reserve
+    (less CHECK_TOL_M_S); one solved with a lighter payload does not count."""
+    return (chk.converged and chk.payload_delta_kg == 0.0
+            and chk.optimum_margin_m_s > sz.reserve_m_s - CHECK_TOL_M_S)  # fmt: skip
 
 
 def _close(chk, sz) -> bool:
-    """The optimal ascent converged with its margin the reserve within CHECK_TOL_M_S."""
-    return chk.converged and abs(chk.optimum_margin_m_s - sz.reserve_m_s) < CHECK_TOL_M_S
+    """The optimal ascent with the mission's payload converged with its margin the reserve
+    within CHECK_TOL_M_S."""
+    return (chk.converged and chk.payload_delta_kg == 0.0
+            and abs(chk.optimum_margin_m_s - sz.reserve_m_s) < CHECK_TOL_M_S)  # fmt: skip
 
 
 def _check(mission, model, x, real, work, prefix, guidance, say, guesses=None):
