@@ -107,9 +107,10 @@ def fly_case(path: Path, data_edit, plant_edit):
 WITHIN = "within tolerance"
 
 
-def _outcome(errors, perigee_km) -> str:
+def _outcome(errors, perigee_km, violations=()) -> str:
     """The outcome of a flight that ended its burns without an impact: within the tolerance
-    (perigee and apogee within 5 km, inclination within 0.05 deg of the target), an orbit
+    (perigee and apogee within 5 km, inclination within 0.05 deg of the target, and every
+    acceptance criterion of the flight met), on target with a criterion violated, an orbit
     off target, or suborbital (perigee below the entry interface: it comes back down)."""
     from hylaunch.analysis.constraints import ENTRY_INTERFACE_ALT_M
 
@@ -117,7 +118,7 @@ def _outcome(errors, perigee_km) -> str:
     if None in (dp, da, di):
         return "no orbit"
     if abs(dp) <= 5.0 and abs(da) <= 5.0 and abs(di) <= 0.05:
-        return WITHIN
+        return f"on target, violated: {'; '.join(violations)}" if violations else WITHIN
     if perigee_km is not None and perigee_km * 1e3 < ENTRY_INTERFACE_ALT_M:
         return f"suborbital (perigee {perigee_km:.0f} km)"
     return "orbit off target"
@@ -144,7 +145,8 @@ def main() -> None:
                 keys = ("insertion_error_perigee_km", "insertion_error_apogee_km",
                         "insertion_error_inclination_deg", "actuator_saturation_s")  # fmt: skip
                 row = [s[k] for k in keys]
-                ok = s["aborted"] or _outcome(row, s.get("perigee_km"))
+                bad = s.get("constraint_violations") or ()
+                ok = s["aborted"] or _outcome(row, s.get("perigee_km"), bad)
                 cells = " | ".join("-" if v is None else f"{v:.3f}" for v in row)
             except Exception as exc:  # a failed case is a row of the table, not the end
                 cells, ok = "- | - | - | -", f"error: {exc}"
