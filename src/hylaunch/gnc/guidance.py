@@ -143,15 +143,7 @@ class LiftoffProgram:
 
     def _pad_axes(self, t: float, omega: float) -> tuple[Vec, Vec, Vec]:
         """(up, along-azimuth horizontal, starboard) of the pad, ECI at time t."""
-        la, lo, az = self.lat_rad, self.lon_rad + omega * t, self.azimuth_rad
-        sl, cl, so, co = math.sin(la), math.cos(la), math.sin(lo), math.cos(lo)
-        north = (-sl * co, -sl * so, cl)
-        east = (-so, co, 0.0)
-        up = (cl * co, cl * so, sl)
-        ca, sa = math.cos(az), math.sin(az)
-        fwd = (ca * north[0] + sa * east[0], ca * north[1] + sa * east[1], ca * north[2])
-        stb = (-sa * north[0] + ca * east[0], -sa * north[1] + ca * east[1], -sa * north[2])
-        return up, fwd, stb
+        return local_axes(t, self.lat_rad, self.lon_rad, self.azimuth_rad, omega)
 
     def pitch_from_vertical(self, t: float) -> float:
         """Programmed tilt from the pad vertical during rise, kick and hold [rad]."""

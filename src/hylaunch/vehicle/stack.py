@@ -1,14 +1,8 @@
 """The launcher stack: stages with their motors, structure, payload and fairing, as a
 sequence of flight configurations (docs/launcher_vehicle.md). This module builds them
 from the vehicle sections; the configuration and stack objects the flight reads live in
-:mod:`hylaunch.vehicle.stack_model` (imported here, so both are reachable from here).
-
-Stations ``s`` are metres aft of the nose tip of the full stack (the datum, fixed to the
-structure in every configuration); body x_B = -s. Configuration 0 is the full stack at
-lift-off; event i (stage separation or fairing jettison) turns configuration i into i + 1.
-Each configuration is a fixed set of rigid parts plus at most one active motor, whose mass
-is the state mass minus the fixed mass (so the mass properties always match the mass the
-flight core integrates).
+:mod:`hylaunch.vehicle.stack_model` (imported here, so both are reachable from here),
+whose docstring defines the stations and the configurations.
 """
 
 from __future__ import annotations
