@@ -4,9 +4,9 @@ A guidance law maps (t, state, flight conditions) to a commanded attitude, given
 commanded body x axis ``d_I`` (thrust direction, ECI unit vector), a starboard reference
 ``s_I`` (the commanded body y axis is ``s`` made normal to ``d``) and the commanded
 inertial angular velocity ``w_I`` [rad/s] (feed-forward of the attitude loop). The laws are
-pure functions of their arguments, evaluated continuously by the vehicle model (see
-:mod:`hylaunch.gnc.attitude`); the closed-loop GNC issue replaces them with discrete
-components.
+pure functions of their arguments, evaluated continuously by the vehicle model under the
+ideal loop (see :mod:`hylaunch.gnc.attitude`) and at the guidance ticks by the flight
+software (:mod:`hylaunch.gnc.flight_software`).
 
 Programs (Wiesel, *Spaceflight Dynamics*, 2nd ed., ch. 9; Bryson & Ho, *Applied Optimal
 Control*, sec. 2.7 for linear-tangent steering):
