@@ -108,6 +108,22 @@ def _log(as_json: bool):
     return (lambda s: None) if as_json else (lambda s: typer.echo(s, err=True))
 
 
+def _finish(doc: dict, lines: list[str], files: dict, failure: str, as_json: bool) -> None:
+    """Print a study's result (``doc`` plus the files written as JSON, or its text lines and
+    the files), then exit 4 with ``failure`` on stderr if it is not empty."""
+    if as_json:
+        written = {k: str(v) for k, v in files.items()}
+        typer.echo(json.dumps({**doc, "written": written}, indent=2, default=float))
+    else:
+        for line in lines:
+            typer.echo(line)
+        for k, v in files.items():
+            typer.echo(f"  {k}: {v}")
+    if failure:
+        typer.echo(f"{failure} (outputs written)", err=True)
+        raise typer.Exit(EXIT_NOT_CONVERGED)
+
+
 def microgravity(
     file: Annotated[Path, typer.Argument(metavar="FILE", help="suborbital launcher file (TOML)")],
     payloads: Annotated[
@@ -143,28 +159,25 @@ def microgravity(
     recs = microgravity_curve(file, masses, meshes, log=log)
     files = write_outputs(recs, out, Path(file).stem, plots)
     bad = [r["payload_kg"] for r in recs if not r["converged"]]
-    if as_json:
-        doc = {"file": str(file), "points": recs, "written": {k: str(v) for k, v in files.items()}}
-        typer.echo(json.dumps(doc, indent=2, default=float))
-    else:
-        for r in recs:
-            if r.get("file_6dof_microgravity_s") is not None:
-                typer.echo(
-                    f"the file's 6-DOF flight at {r['file_payload_kg']:.1f} kg: "
-                    f"{r['file_6dof_microgravity_s']:.1f} s of microgravity"
-                )
-            typer.echo(
-                f"{r['payload_kg']:8.1f} kg  {r['microgravity_s']:7.1f} s  apogee "
-                f"{r['apogee_km']:7.1f} km  kick {r['kick_deg']:.3f} deg  "
-                f"{'ok' if r['converged'] else 'NOT converged'}"
+    lines = []  # the text output (the JSON carries the records)
+    for r in [] if as_json else recs:
+        if r.get("file_6dof_microgravity_s") is not None:
+            lines.append(
+                f"the file's 6-DOF flight at {r['file_payload_kg']:.1f} kg: "
+                f"{r['file_6dof_microgravity_s']:.1f} s of microgravity"
             )
-        for k, v in files.items():
-            typer.echo(f"  {k}: {v}")
-    if bad:
-        typer.echo(
-            f"not converged at {', '.join(f'{p:g}' for p in bad)} kg (outputs written)", err=True
+        lines.append(
+            f"{r['payload_kg']:8.1f} kg  {r['microgravity_s']:7.1f} s  apogee "
+            f"{r['apogee_km']:7.1f} km  kick {r['kick_deg']:.3f} deg  "
+            f"{'ok' if r['converged'] else 'NOT converged'}"
         )
-        raise typer.Exit(EXIT_NOT_CONVERGED)
+    _finish(
+        {"file": str(file), "points": recs},
+        lines,
+        files,
+        f"not converged at {', '.join(f'{p:g}' for p in bad)} kg" if bad else "",
+        as_json,
+    )
 
 
 def sensitivity(
@@ -246,26 +259,19 @@ def sensitivity(
     )
     files = write_outputs(recs, out, obj, plots)
     bad = [f"{r['variant']} = {r['value']:.4g}" for r in recs if not r["converged"]]
-    if as_json:
-        doc = {
-            "file": str(file),
-            "objective": obj,
-            "variants": recs,
-            "written": {k: str(v) for k, v in files.items()},
-        }
-        typer.echo(json.dumps(doc, indent=2, default=float))
-    else:
-        for r in recs:
-            typer.echo(
-                f"{r['variant']:14s} {r['value']:9.4f}  payload {r['payload_kg']:8.3f} kg, "
-                f"final mass {r['final_mass_kg']:8.3f} kg, margin {r['margin_kg']:7.3f} kg"
-                f"{'' if r['converged'] else '  NOT converged'}"
-            )
-        for k, v in files.items():
-            typer.echo(f"  {k}: {v}")
-    if bad:
-        typer.echo(f"not converged: {'; '.join(sorted(set(bad)))} (outputs written)", err=True)
-        raise typer.Exit(EXIT_NOT_CONVERGED)
+    lines = [
+        f"{r['variant']:14s} {r['value']:9.4f}  payload {r['payload_kg']:8.3f} kg, "
+        f"final mass {r['final_mass_kg']:8.3f} kg, margin {r['margin_kg']:7.3f} kg"
+        f"{'' if r['converged'] else '  NOT converged'}"
+        for r in ([] if as_json else recs)
+    ]
+    _finish(
+        {"file": str(file), "objective": obj, "variants": recs},
+        lines,
+        files,
+        f"not converged: {'; '.join(sorted(set(bad)))}" if bad else "",
+        as_json,
+    )
 
 
 def register(app: typer.Typer) -> None:
