@@ -27,6 +27,7 @@ from hylaunch.gnc import _fsw_kernels as fk
 from hylaunch.gnc.allocation import allocate, vane_box
 from hylaunch.gnc.flight_software import FlightSoftware, GncParams
 from hylaunch.vehicle import actuators as act
+from test_launcher_fastpath import assert_same_phases
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "seed_launcher.toml"
 
@@ -297,16 +298,7 @@ def test_seed_flight_with_kernels_matches_python_flight_software():
     """Regression: the shipped closed-loop flight, compiled vs Python flight software:
     the same phases and events, every phase's final state within 1e-9 relative."""
     a, b = _seed_flights()
-    assert [p.name for p in a.phases] == [p.name for p in b.phases]
-    for pa, pb in zip(a.phases, b.phases, strict=True):
-        assert [e.name for e in pa.traj.events] == [e.name for e in pb.traj.events]
-        for ea, eb in zip(pa.traj.events, pb.traj.events, strict=True):
-            assert abs(ea.time_s - eb.time_s) < 1e-6
-        xa, xb = pa.traj.state[-1], pb.traj.state[-1]
-        w = max(float(np.max(np.abs(xa[10:13]))), 1e-3)
-        r, v = float(np.linalg.norm(xa[0:3])), float(np.linalg.norm(xa[3:6]))
-        scale = np.array([r] * 3 + [v] * 3 + [1.0] * 4 + [w] * 3 + [float(xa[13])])
-        np.testing.assert_array_less(np.abs(xa - xb), 1e-9 * scale)
+    assert_same_phases(a, b)
 
 
 def test_predictor_matches_python():

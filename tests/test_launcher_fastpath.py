@@ -94,6 +94,18 @@ def _state_scale(x: np.ndarray) -> np.ndarray:
     return np.array([r] * 3 + [v] * 3 + [1.0] * 4 + [w] * 3 + [float(x[13])])
 
 
+def assert_same_phases(a, b) -> None:
+    """Two mission results fly the same phases, with the same events (1e-6 s) and the same
+    final state of every phase (1e-9 relative, :func:`_state_scale`)."""
+    assert [p.name for p in a.phases] == [p.name for p in b.phases]
+    for pa, pb in zip(a.phases, b.phases, strict=True):
+        assert [e.name for e in pa.traj.events] == [e.name for e in pb.traj.events]
+        for ea, eb in zip(pa.traj.events, pb.traj.events, strict=True):
+            assert abs(ea.time_s - eb.time_s) < 1e-6
+        xa, xb = pa.traj.state[-1], pb.traj.state[-1]
+        np.testing.assert_array_less(np.abs(xa - xb), 1e-9 * _state_scale(xa))
+
+
 @pytest.mark.parametrize("hardware", [True, False])
 @pytest.mark.parametrize("burning", [True, False])
 def test_rhs_matches_python_in_every_configuration(case, burning, hardware):
@@ -211,13 +223,7 @@ def test_seed_launcher_flight_matches_python():
     phase ends in the same state (1e-9 relative) after the same events (1e-6 s), with the
     same derived columns (measured: bit-identical)."""
     a, b = _seed_flights()
-    assert [p.name for p in a.phases] == [p.name for p in b.phases]
-    for pa, pb in zip(a.phases, b.phases, strict=True):
-        assert [e.name for e in pa.traj.events] == [e.name for e in pb.traj.events]
-        for ea, eb in zip(pa.traj.events, pb.traj.events, strict=True):
-            assert abs(ea.time_s - eb.time_s) < 1e-6
-        xa, xb = pa.traj.state[-1], pb.traj.state[-1]
-        np.testing.assert_array_less(np.abs(xa - xb), 1e-9 * _state_scale(xa))
+    assert_same_phases(a, b)
     # derived columns: one compiled call per phase vs the Python loop over the samples
     ca, cb = np.array(a.traj._columns()), np.array(b.traj._columns())
     assert not np.isnan(ca).any()
