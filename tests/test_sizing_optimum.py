@@ -84,12 +84,9 @@ expansion_ratio = 12
 """
 
 
-@pytest.mark.parametrize("payload_delta_kg", [0.0, -3.0])
-def test_calibrated_model_margin_equals_the_optimum(tmp_path, payload_delta_kg):
-    """Invariant (the calibration's definition): at the calibration point, the model with
-    the calibrated losses (and the payload the optimum was solved with) predicts the margin
-    of the optimum, dv = c ln(m_f / (m_f - m_left)) minus the reserve, to rounding; the
-    gravity terms are the integrals over the burn times."""
+def _three_hybrid_mission(tmp_path):
+    """A 400 km sizing mission of three hybrid stages (900 / 300 / 100 kg, 80 / 100 / 120 s
+    starts) on the 400 km launcher template, written in tmp_path and loaded."""
     tpl = (ROOT / "examples" / "seed_launcher_400km.toml").as_posix()
     text = (
         f'kind = "sizing"\nname = "t"\nlauncher_template = "{tpl}"\n[payload]\nmass_kg = 10.0\n'
@@ -97,7 +94,16 @@ def test_calibrated_model_margin_equals_the_optimum(tmp_path, payload_delta_kg):
         + "".join(HYBRID.format(mp=mp, tb=tb) for mp, tb in ((900, 80), (300, 100), (100, 120)))
     )
     (tmp_path / "m.toml").write_text(text)
-    m = load_sizing_mission(tmp_path / "m.toml")
+    return load_sizing_mission(tmp_path / "m.toml")
+
+
+@pytest.mark.parametrize("payload_delta_kg", [0.0, -3.0])
+def test_calibrated_model_margin_equals_the_optimum(tmp_path, payload_delta_kg):
+    """Invariant (the calibration's definition): at the calibration point, the model with
+    the calibrated losses (and the payload the optimum was solved with) predicts the margin
+    of the optimum, dv = c ln(m_f / (m_f - m_left)) minus the reserve, to rounding; the
+    gravity terms are the integrals over the burn times."""
+    m = _three_hybrid_mission(tmp_path)
     x0 = np.array([v.start for v in m.variables()], float)
     lin = Linearisation(x0, 0.15 * x0, 0.15 * np.eye(3), np.ones(3), np.ones(3), 10.0, 0.0, 3)
     model = SizingModel(m, lin, LossModel((7.0, 3.0, 1.0), 450.0, 3e4), 7669.0)
@@ -167,14 +173,7 @@ def test_secant_losses_reproduce_both_calibrations(tmp_path):
 
     from hylaunch.studies.sizing.model import secant_losses
 
-    tpl = (ROOT / "examples" / "seed_launcher_400km.toml").as_posix()
-    text = (
-        f'kind = "sizing"\nname = "t"\nlauncher_template = "{tpl}"\n[payload]\nmass_kg = 10.0\n'
-        "[orbit]\naltitude_km = 400.0\ninclination_deg = 45.0\n[sizing]\nreserve_m_s = 50\n"
-        + "".join(HYBRID.format(mp=mp, tb=tb) for mp, tb in ((900, 80), (300, 100), (100, 120)))
-    )
-    (tmp_path / "m.toml").write_text(text)
-    m = load_sizing_mission(tmp_path / "m.toml")
+    m = _three_hybrid_mission(tmp_path)
     xa = np.array([v.start for v in m.variables()], float)
     xb = xa * np.array([0.9, 1.1, 1.05])
     lin = Linearisation(xb, 0.15 * xb, 0.15 * np.eye(3), np.ones(3), np.ones(3), 10.0, 0.0, 3)
