@@ -62,8 +62,14 @@ def comparison_files(folder: Path) -> tuple[Path, Path]:
     return flight, disp
 
 
-def rocketpy_monte_carlo(flight_path: Path, n: int, folder: Path, seed: int = 1):
-    """RocketPy MonteCarlo of the comparison rocket -> apogees above the site [m]."""
+def rocketpy_monte_carlo(flight_path: Path, n: int, folder: Path, seed: int = 1,
+                         n_workers: int = 1):  # fmt: skip
+    """RocketPy MonteCarlo of the comparison rocket -> apogees above the site [m].
+
+    ``n_workers`` >= 2 runs RocketPy's own parallel mode (``simulate(parallel=True,
+    n_workers=...)``, processes of the ``multiprocess`` package); each of its workers then
+    reseeds the models from a fresh ``numpy.random.SeedSequence()`` (RocketPy 1.13), so a
+    parallel campaign is not reproducible and ``seed`` only fixes a serial one."""
     from rocketpy import MonteCarlo, StochasticEnvironment, StochasticFlight, StochasticRocket
     from rocketpy.stochastic import (
         StochasticGenericMotor,
@@ -106,7 +112,8 @@ def rocketpy_monte_carlo(flight_path: Path, n: int, folder: Path, seed: int = 1)
         model._set_stochastic(seed + k)
     mc = MonteCarlo(str(folder / "rocketpy_mc"), s_env, s_rocket, s_flight,
                     export_list=["apogee", "apogee_time"])  # fmt: skip
-    mc.simulate(number_of_simulations=n, append=False, include_function_data=False)
+    parallel = {"parallel": True, "n_workers": n_workers} if n_workers > 1 else {}
+    mc.simulate(number_of_simulations=n, append=False, include_function_data=False, **parallel)
     return np.asarray(mc.results["apogee"], dtype=float) - env.elevation
 
 

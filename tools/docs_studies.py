@@ -476,13 +476,16 @@ def mc_rocketpy() -> dict[str, str]:
 
 
 #: the Monte Carlo benchmark as the docs run it: its default 10,000 sounding-rocket flights on
-#: the machine's cores, no launcher campaign
-BENCH_MC = ("--skip-launcher",)
+#: the machine's cores, no launcher campaign; RocketPy's MonteCarlo at the same N is its own
+#: generator (bench_mc_rocketpy: some 20 minutes of both cores)
+BENCH_MC = ("--skip-launcher", "--skip-rocketpy")
+BENCH_MC_ROCKETPY = ("--only-rocketpy",)
 
 
 #: RocketPy's own progress and file messages, and the closing JSON of bench_mc.py: left out
 _RP_NOISE = ("Iterations completed", "The following", "A total of", "Starting Monte Carlo",
-             "Completed ", "Total wall time", "Results saved")  # fmt: skip
+             "Completed ", "Total wall time", "Results saved", "Running Monte Carlo",
+             "Current iteration", "Simulation ")  # fmt: skip
 
 
 def _bench_mc_text(text: str) -> str:
@@ -498,6 +501,13 @@ def _bench_mc_text(text: str) -> str:
 def bench_mc() -> dict[str, str]:
     """Monte Carlo throughput (``benchmarks/bench_mc.py``), timed."""
     return {"bench_mc.md": _bench_mc_text(_bench("bench_mc.py", *BENCH_MC))}
+
+
+def bench_mc_rocketpy() -> dict[str, str]:
+    """RocketPy's MonteCarlo and hylaunch's campaign on the comparison rocket at the
+    sounding-rocket campaign's N, on the same workers (``benchmarks/bench_mc.py
+    --only-rocketpy``), timed."""
+    return {"bench_mc_rocketpy.md": _bench_mc_text(_bench("bench_mc.py", *BENCH_MC_ROCKETPY))}
 
 
 STUDIES: dict[str, Callable[[], dict[str, str]]] = {
@@ -553,6 +563,7 @@ BENCH: dict[str, Callable[[], dict[str, str]]] = {
     "bench_vs_rocketpy": bench_vs_rocketpy,
     "bench_along_track": bench_along_track,
     "bench_mc": bench_mc,
+    "bench_mc_rocketpy": bench_mc_rocketpy,
     "bench_sizing": bench_sizing,
     "bench_navigation": bench_navigation,
     "bench_nav_loop": bench_nav_loop,
