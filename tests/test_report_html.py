@@ -246,7 +246,7 @@ def test_table1_report_in_browser(browser, launcher_out, tmp_path):
     ):  # fmt: skip
         assert heading in text, heading
     assert "motors/stage3_hybrid.toml" in text
-    assert "mission achieved: orbit" in text
+    assert "mission achieved: on target: perigee" in text
     assert 'name = "seed launcher (Table 1)"' in text  # the input file, shown verbatim
     shot = browser.screenshot(tmp_path / "report.png")
     assert shot.stat().st_size > 50_000

@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 
+from hylaunch.analysis.outcome import OrbitTarget, launcher_outcome_keys
 from hylaunch.dynamics.eom import conditions
 from hylaunch.vehicle.launcher import LauncherModel
 
@@ -83,7 +84,9 @@ def concat_samples(parts: list[PhaseSamples]) -> PhaseSamples:
     )
 
 
-def analyse_mission(result, env, stack, payload_kg: float, mode: str = "orbit") -> dict[str, Any]:
+def analyse_mission(
+    result, env, stack, payload_kg: float, mode: str = "orbit", target=None
+) -> dict[str, Any]:
     """Orbit at insertion (two routes), inertial delta-v budget and key numbers (SI; km and
     degrees where the key says so).
 
@@ -96,8 +99,11 @@ def analyse_mission(result, env, stack, payload_kg: float, mode: str = "orbit") 
     no violated criterion (``osculating_orbit_viable`` is the first part alone), and
     ``orbit_class`` names the violations. A suborbital mission (``mode = "suborbital"``) is
     judged by the criteria that apply to it (q alpha, payload heating after jettison); the
-    orbital ones are listed under ``criteria_not_applicable``. ``mission_achieved`` and
-    ``outcome`` say whether the flight did what its mode asks (:func:`mission_outcome`).
+    orbital ones are listed under ``criteria_not_applicable``. ``mission_achieved``,
+    ``outcome_class`` and ``outcome`` say whether the flight did what its mission asks:
+    for an orbit, whether it is on ``target`` (an
+    :class:`hylaunch.analysis.outcome.OrbitTarget`; None: any viable orbit, no target to
+    judge it against), classified by :func:`hylaunch.analysis.outcome.classify_launcher`.
 
     The budget (:mod:`hylaunch.analysis.budget`) is written twice, in inertial velocity
     (``dv_*``) and in Earth-relative velocity (``dv_E_*``), over the phases from lift-off to
@@ -195,28 +201,10 @@ def analyse_mission(result, env, stack, payload_kg: float, mode: str = "orbit") 
     out["dv_E_residual_m_s"] = bE["residual_m_s"]
     out["insertion_earth_relative_speed_m_s"] = bE["final_inertial_speed_m_s"]
     out["mission_mode"] = mode
-    out["mission_achieved"], out["outcome"] = mission_outcome(out, mode)
+    if target is None:
+        target = OrbitTarget(altitude_m=None, inclination_deg=None, mode=mode)
+    out.update(launcher_outcome_keys(out, target))
     return out, samples, t
-
-
-def mission_outcome(summary: dict, mode: str) -> tuple[bool, str]:
-    """Whether the flight did what its mission mode asks, and the outcome in words.
-
-    An orbital mission is achieved with a viable orbit (perigee above 150 km and every
-    acceptance criterion met); a suborbital one when the flight ran its planned sequence
-    (every stage burnt, no impact before the end of the last burn) with its criteria met.
-    An early end (no lift-off, an impact during a burn or a coast) is the outcome itself.
-    """
-    bad = summary.get("constraint_violations") or []
-    if summary.get("aborted"):
-        return False, summary["aborted"]
-    if mode == "suborbital":
-        if bad:
-            return False, f"suborbital flight, criteria violated: {'; '.join(bad)}"
-        return True, "suborbital flight as planned"
-    if summary.get("viable_orbit"):
-        return True, "orbit"
-    return False, f"orbit not reached: {summary['orbit_class']}"
 
 
 def _nanmin(a) -> float | None:

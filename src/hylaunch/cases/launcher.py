@@ -51,6 +51,12 @@ from pydantic import Field, model_validator
 
 from hylaunch.analysis.launcher import gnc_summary, navigation_summary, suborbital_summary
 from hylaunch.analysis.orbit import circular_speed
+from hylaunch.analysis.outcome import (
+    DEFAULT_APOGEE_TOLERANCE_KM,
+    DEFAULT_INCLINATION_TOLERANCE_DEG,
+    DEFAULT_PERIGEE_TOLERANCE_KM,
+    target_of,
+)
 from hylaunch.cases.common import EnvironmentConfig, build_environment
 from hylaunch.dynamics.environment import Environment
 from hylaunch.errors import ConfigError
@@ -93,6 +99,11 @@ class MissionConfig(Schema):
     fairing_qbar_Pa: float | None = Field(None, gt=0.0, le=1.0e5)
     coast_after_s: float = Field(0.0, ge=0.0, le=1.0e6)
     to_impact: bool = False
+    # an orbit on target: |perigee - target|, |apogee - target| [km] and |i - target| [deg]
+    # within these (hylaunch.analysis.outcome, where the defaults come from)
+    perigee_tolerance_km: float = Field(DEFAULT_PERIGEE_TOLERANCE_KM, gt=0.0, le=1.0e4)
+    apogee_tolerance_km: float = Field(DEFAULT_APOGEE_TOLERANCE_KM, gt=0.0, le=1.0e4)
+    inclination_tolerance_deg: float = Field(DEFAULT_INCLINATION_TOLERANCE_DEG, gt=0.0, le=180.0)
 
     @model_validator(mode="after")
     def _one_direction(self):
@@ -480,7 +491,7 @@ def fly_launcher(case: LauncherCase, knowledge=None) -> LauncherFlight:
     result = fly_mission(case.stack, case.environment, case.plan, knowledge)
     summary, samples, t = analyse_mission(
         result, case.environment, case.stack, case.config.payload.mass_kg,
-        mode=case.config.mission.mode,
+        mode=case.config.mission.mode, target=target_of(case.config.mission),
     )  # fmt: skip
     summary["name"] = case.config.name
     summary["launch_azimuth_deg"] = math.degrees(case.plan.azimuth_rad)

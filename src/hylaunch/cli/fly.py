@@ -27,8 +27,9 @@ from hylaunch.cli.options import status
 from hylaunch.errors import InputError, SimulationError
 from hylaunch.io.manifest import begin_outputs, write_manifest
 
-# A flight that ran to its end without doing what its mission asks (a launcher that does not
-# reach a viable orbit, an impact during a burn, no lift-off): outputs written, exit 4.
+# A flight that ran to its end without doing what its mission asks (a launcher whose orbit is
+# not on target within the file's mission.*_tolerance_* keys, or not reached, an impact
+# during a burn, no lift-off; hylaunch.analysis.outcome): outputs written, exit 4.
 EXIT_MISSION_NOT_ACHIEVED = 4
 
 
@@ -128,11 +129,12 @@ def write_flight_outputs(flight, traj, file: Path, out: Path, plots: bool) -> di
 
 def failure_record(exc: SimulationError) -> dict:
     """The summary keys of a run that failed: ``run_failed``, ``mission_achieved`` (false),
-    ``outcome`` (``run failed: <message>``) and ``failure`` (the message, and the time [s],
-    phase and quantity where it happened)."""
+    ``outcome_class`` (``failure``), ``outcome`` (``run failed: <message>``) and ``failure``
+    (the message, and the time [s], phase and quantity where it happened)."""
     return {
         "run_failed": True,
         "mission_achieved": False,
+        "outcome_class": "failure",
         "outcome": f"run failed: {exc}",
         "failure": {
             "message": str(exc),
@@ -237,6 +239,8 @@ def fly(
             if "dv_ideal_m_s" in summary:
                 Console().print(budget_table(summary))
         print(f"results written to {out}")
+        if achieved and summary.get("outcome_class"):
+            print(f"mission achieved: {summary['outcome']}")
     if not achieved:
         print(f"mission not achieved: {summary['outcome']}", file=sys.stderr)
         raise typer.Exit(EXIT_MISSION_NOT_ACHIEVED)

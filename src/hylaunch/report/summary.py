@@ -65,8 +65,9 @@ def flight_summary(
     ``[{"name", "time_s"}]``. The apogee comes from the located event when present, else from
     the highest sample if it is a turning point; a flight that never climbs (a drop) has no
     apogee (None). The impact point comes from the located impact event. A rail launch also
-    has ``mission_achieved`` and ``outcome`` (``"flight"``, or ``"never leaves the rail:
-    ..."`` when no ``rail_exit`` event was located).
+    has ``mission_achieved``, ``outcome_class`` (``"nominal"`` or ``"failure"``, the classes
+    of :mod:`hylaunch.analysis.outcome`) and ``outcome`` (``"flight"``, or ``"never leaves
+    the rail: ..."`` when no ``rail_exit`` event was located).
     """
     from hylaunch.earth.constants import WGS84
 
@@ -106,6 +107,7 @@ def flight_summary(
         end = end if left else "never left the rail"
         outcome = {
             "mission_achieved": left,
+            "outcome_class": "nominal" if left else "failure",
             "outcome": "flight"
             if left
             else "never leaves the rail: the thrust never lifts "
