@@ -177,7 +177,15 @@ def test_seed_basic_unchanged_and_complete_adds_every_line(seed_cases):
     assert fb == pytest.approx([0.1556, 0.1114, 0.1420], abs=5e-4)
     lines = full.stack.info["mass_model"]
     added = sum(i.mass_kg for v in lines.values() for i in v)
-    assert full.stack.liftoff_mass_kg - basic.stack.liftoff_mass_kg == pytest.approx(added, 1e-9)
+    # the file flies [gnc] actuators: the basic stack carries their hardware as parts, the
+    # complete one books the same hardware as its lines instead (once, plus its MGA)
+    gnc_parts = ("jet vanes and servos", "throttle valve", "rcs (thrusters, ullage, loaded tank)")
+    hw = sum(p.mass_kg for ps in basic.stack.parts_by_group.values() for p in ps
+             if p.name in gnc_parts)  # fmt: skip
+    assert hw > 0.0 and full.stack.info["control_hardware"] == "[gnc]"
+    assert full.stack.liftoff_mass_kg - basic.stack.liftoff_mass_kg == pytest.approx(
+        added - hw, rel=1e-9
+    )
     ff = [s["inert_fraction"] for s in full.stack.summary()["stages"]]
     assert all(a > b for a, b in zip(ff, fb, strict=True))
     g2 = full.stack.parts_by_group["stage2"]

@@ -388,8 +388,8 @@ def with_gnc_hardware(stack, gnc):
     from hylaunch.vehicle.actuators import rcs_tank
     from hylaunch.vehicle.structures import Part, solid_cylinder_inertia
 
-    if gnc is None or gnc.control != "actuators":
-        return stack
+    if gnc is None or gnc.control != "actuators" or stack.info.get("control_hardware") == "[gnc]":
+        return stack  # ideal control, or the complete mass model booked the hardware
     extra: dict[str, list] = {}
     for lay in stack.stages:
         hw = gnc.hardware(lay.index)
@@ -453,14 +453,14 @@ def validate_launcher(data: dict, path: str | Path) -> LauncherCase:
     sections = VehicleSections(
         stage=cfg.stage, fairing=cfg.fairing, payload=cfg.payload, structures=cfg.structures
     )
+    env = build_environment(cfg.environment, (cfg.site.latitude_deg, cfg.site.longitude_deg))
+    plan = build_plan(cfg, env, len(cfg.stage))
     try:
-        stack = build_stack(sections, Path(path).parent)
+        stack = build_stack(sections, Path(path).parent, gnc=plan.gnc)
     except ConfigError as exc:
         if exc.source is not None:
             raise
         raise ConfigError(exc.key, exc.value, exc.expected, exc.unit, source=str(path)) from None
-    env = build_environment(cfg.environment, (cfg.site.latitude_deg, cfg.site.longitude_deg))
-    plan = build_plan(cfg, env, len(cfg.stage))
     stack = with_gnc_hardware(stack, plan.gnc)
     return LauncherCase(cfg, stack, env, plan, str(path))
 

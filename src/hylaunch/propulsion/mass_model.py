@@ -12,8 +12,9 @@ tank, case, insulation, a 10 kg/m^2 nozzle wall, the pump at 10 kW/kg, the press
 - the hybrid chamber's end closures (hemispherical heads) and injector plate,
 - the nozzle's increment for a long burn (ablative liner graded with the convective heat
   flux, plus its housing, less the basic nozzle wall),
-- jet vanes and their servos, the RCS with its propellant (masses from
-  :mod:`hylaunch.vehicle.actuators`, passed in by the caller),
+- the attitude-control hardware, passed in by the caller as lines (jet vanes and servos,
+  throttle valve, the RCS with its propellant: the ``[gnc]`` hardware, else the defaults
+  sized with the stage, :func:`hylaunch.vehicle.stack.control_items`), with its own MGA line,
 - restart and settling hardware of a stage that burns more than once,
 - harness, flight termination system,
 - LOX boil-off between the end of topping and the stage's ignition (heat leak through the
@@ -330,17 +331,19 @@ def mga_percent(category: str, maturity: str) -> float:
 
 
 def stage_mass_items(s: StageMassInputs, maturity: str = "estimated", pump_drive: str = "electric",
-                     vane_kg: float = 0.0, rcs_kg: float = 0.0, rcs_propellant_kg: float = 0.0,
-                     alloy: Alloy | None = None, safety_factor: float = 1.5,
+                     control: tuple[MassItem, ...] = (), alloy: Alloy | None = None,
+                     safety_factor: float = 1.5,
                      min_gauge_m: float = 1.5e-3) -> list[MassItem]:  # fmt: skip
-    """The complete model's added lines of one stage (module docstring), MGA last.
+    """The complete model's added lines of one stage (module docstring), the MGA of the
+    stage and then, as its own line, the MGA of its control hardware.
 
     Parameters
     ----------
     s : the stage; maturity : a :data:`MATURITIES` class; pump_drive : "electric" or
-        "gas-generator"; vane_kg : jet vanes and servos [kg] (0: none); rcs_kg : RCS dry
-        hardware with its tank [kg] and rcs_propellant_kg its gas [kg] (0: no RCS);
-        alloy, safety_factor, min_gauge_m : the case rules
+        "gas-generator"; control : the stage's attitude-control hardware lines (jet vanes,
+        throttle valve, RCS and its propellant: :func:`hylaunch.vehicle.stack.control_items`),
+        booked as given, in their MGA categories; alloy, safety_factor, min_gauge_m : the
+        case rules
     """
     A, a = ASSUMPTIONS, MASS_MODEL_ASSUMPTIONS
     alloy = alloy or get_alloy("al2219-t87")
@@ -408,17 +411,7 @@ def stage_mass_items(s: StageMassInputs, maturity: str = "estimated", pump_drive
             "aft",
             f"ablative {full:.1f} kg for {s.burn_time_s:.0f} s - basic {basic:.1f} kg",
         )
-    if vane_kg > 0:
-        add("jet vanes and servos", "mechanisms", vane_kg, "aft", "vehicle.actuators.JetVaneParams")
-    if rcs_kg > 0:
-        add("RCS thrusters and tank", "propulsion", rcs_kg, "fwd", "vehicle.actuators.rcs_tank")
-        add(
-            "RCS propellant (N2)",
-            "propellant",
-            rcs_propellant_kg,
-            "fwd",
-            "[gnc.rcs] propellant_kg default",
-        )
+    out.extend(control)
     if s.burns > 1 and s.kind != "curve":
         n = s.burns - 1
         ull = n * a["ullage_thrust_N"] * a["ullage_s"] / (a["ullage_isp_s"] * G0)
@@ -458,7 +451,10 @@ def stage_mass_items(s: StageMassInputs, maturity: str = "estimated", pump_drive
             "mid",
             f"{cooling_coil_kg_m2():.2f} kg/m^2 x {area:.2f} m^2 (assumption)",
         )
-    out.append(mga_item(s, out, maturity))
+    ctrl = {id(i) for i in control}
+    out.append(mga_item(s, [i for i in out if id(i) not in ctrl], maturity))
+    if control:
+        out.append(control_mga_item(control, maturity))
     return out
 
 
@@ -472,6 +468,16 @@ def mga_item(s: StageMassInputs, items: list[MassItem], maturity: str) -> MassIt
     m += sum(mga_percent(i.category, maturity) * i.mass_kg for i in items)
     return MassItem(f"mass growth allowance ({maturity})", "growth", m / 100.0, "mid",
                     "AIAA S-120A-2015 MGA table midpoints (secondary source)")  # fmt: skip
+
+
+def control_mga_item(control, maturity: str) -> MassItem:
+    """MGA line of the attitude-control hardware [kg]: sum of MGA% x mass over its dry lines
+    (vanes and servos "mechanisms", thrusters and tank "propulsion"; propellant and
+    pressurant none), the stage's maturity class (AIAA S-120A-2015, as :func:`mga_item`)."""
+    m = sum(mga_percent(i.category, maturity) * i.mass_kg for i in control)
+    return MassItem(f"mass growth allowance, control hardware ({maturity})", "growth",
+                    m / 100.0, "mid", "AIAA S-120A-2015 MGA table midpoints on the lines "
+                    "above marked control")  # fmt: skip
 
 
 def _nozzle_wall_area(s: StageMassInputs) -> float:
@@ -543,6 +549,7 @@ __all__ = [
     "StageMassInputs",
     "ablative_nozzle_mass",
     "boil_off",
+    "control_mga_item",
     "cooling_coil_kg_m2",
     "electric_drive",
     "end_closures",

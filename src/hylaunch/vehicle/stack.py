@@ -41,32 +41,142 @@ def _scaled(p: Part, mass_kg: float) -> Part:
     )
 
 
-def _complete_mass_parts(sections, tables, names, groups, fwd, base, inter, radius, base_dir):
+def _pitch_roll_inertia(parts: list[Part]) -> tuple[float, float, float]:
+    """(transverse inertia about the assembly's cg [kg m^2], roll inertia [kg m^2], cg [m])
+    of point-axis parts (parallel-axis theorem)."""
+    m = sum(p.mass_kg for p in parts)
+    x = sum(p.mass_kg * p.cg_m for p in parts) / m
+    iy = sum(p.iyy_kg_m2 + p.mass_kg * (p.cg_m - x) ** 2 for p in parts)
+    return iy, sum(p.ixx_kg_m2 for p in parts), x
+
+
+def _jet(t: MotorTable, area_ratio: float, gamma: float = 1.2):
+    """(exit state, mean vacuum thrust [N]) of a motor's jet over its burn: the time means
+    of the thrust and the flow (trapezoidal), the exit Mach number of the area ratio."""
+    from hylaunch.vehicle.actuators import exit_mach, exit_state
+
+    ts, f, md = t.time_s, t.thrust_vac_N, t.mdot_kg_s
+    seg = range(len(ts) - 1)
+    dt = ts[-1] - ts[0]
+    f_bar = sum(0.5 * (f[i] + f[i + 1]) * (ts[i + 1] - ts[i]) for i in seg) / dt
+    m_bar = sum(0.5 * (md[i] + md[i + 1]) * (ts[i + 1] - ts[i]) for i in seg) / dt
+    return exit_state(f_bar, m_bar, t.exit_area_m2, gamma, exit_mach(area_ratio, gamma)), f_bar
+
+
+def control_items(vanes, throttle, rcs, rcs_propellant_kg: float, source: str) -> list:
+    """The attitude-control hardware of one stage as mass-model lines (one home for its
+    mass): jet vanes and servos (:attr:`JetVaneParams.mass_kg`), the throttle valve, and on
+    the stage that carries it the RCS: twelve thrusters, two ullage thrusters and the tank
+    shell (:func:`~hylaunch.vehicle.actuators.rcs_tank`, no margin: the load is the
+    propellant given), then its propellant and pressurant (no MGA). ``source`` names where
+    the hardware comes from (``"[gnc]"`` or the sizing relations) in each line."""
+    from hylaunch.propulsion.mass_model import MassItem
+    from hylaunch.vehicle.actuators import rcs_tank
+
+    out = []
+    if vanes is not None:
+        out.append(MassItem("jet vanes and servos", "mechanisms", vanes.mass_kg, "aft",
+                            f"{source}: 4 x {vanes.chord_m * 1e3:.0f} x {vanes.span_m * 1e3:.0f}"
+                            f" mm vanes, servos {vanes.servo_mass_kg:.2f} kg, ring "
+                            f"{vanes.mount_mass_kg:.2f} kg"))  # fmt: skip
+    if throttle is not None:
+        out.append(MassItem("throttle valve", "propulsion", throttle.mass_kg, "aft",
+                            f"{source}: ThrottleParams.mass_kg"))  # fmt: skip
+    if rcs is not None:
+        tank = rcs_tank(rcs, rcs_propellant_kg, margin=0.0)
+        dry = tank.tank_mass_kg + rcs.dry_mass_kg + 2.0 * rcs.thruster_mass_kg
+        out.append(MassItem("RCS thrusters and tank", "propulsion", dry, "fwd",
+                            f"{source}: 14 x {rcs.thruster_mass_kg:.2f} kg ({rcs.thrust_N:.1f}"
+                            f" N), tank {tank.tank_mass_kg:.2f} kg"))  # fmt: skip
+        out.append(MassItem(f"RCS propellant and pressurant ({rcs.propellant.name})",
+                            "propellant", tank.propellant_kg + tank.pressurant_kg, "fwd",
+                            f"{source}: {tank.propellant_kg:.3f} kg + {tank.pressurant_kg:.3f}"
+                            " kg gas"))  # fmt: skip
+    return out
+
+
+def sized_control_hardware(sections, tables, names, groups, motor_parts, fwd, radius, rec):
+    """The default control hardware sized with each stage (no ``[gnc]`` hardware):
+    {stage index: (vanes, rcs, rcs propellant [kg])}. Vanes by
+    :func:`~hylaunch.vehicle.actuator_sizing.size_jet_vanes` in each stage's mean jet (area ratio
+    from the motor file, else 10; exit gamma 1.2, the ``[[gnc.stage]]`` defaults); the RCS on
+    the top stage by :func:`~hylaunch.vehicle.actuator_sizing.size_rcs` for the stacks it holds in
+    the coasts: after each separation (the stacks above with their loaded motors, the
+    fairing while it is on; tip-off removal) and the top stage at burnout (tip-off and one
+    slew), with the basic masses, the thrusters 0.1 m below the top stage's forward end."""
+    from hylaunch.vehicle.actuator_sizing import size_jet_vanes, size_rcs
+    from hylaunch.vehicle.actuators import RCS_PRESETS, JetVaneParams
+
+    sc, fa, n = sections.structures, sections.fairing, len(tables)
+    out = {}
+    for k, t in enumerate(tables):
+        r_e = (t.exit_area_m2 / 3.141592653589793) ** 0.5
+        rt = rec[k].get("throat_radius_m", 0.0)
+        if t.exit_area_m2 > 0.0 and max(t.thrust_vac_N) > 0.0:
+            jet, f_bar = _jet(t, (r_e / rt) ** 2 if rt > 0 and r_e > rt else 10.0)
+            vanes = size_jet_vanes(jet, f_bar, r_e, sc.vane_side_force_fraction)
+        else:
+            vanes = JetVaneParams()
+        out[k] = [vanes, None, 0.0]
+    coasts = []
+    x_rcs = fwd[-1] + 0.1
+    for low in range(1, n + 1):
+        parts = list(groups["payload"])
+        if low < n and fa.jettison_during_stage > low:
+            parts += groups["fairing"]
+        for j in range(min(low, n - 1), n):
+            parts += groups[names[j]]
+            mp = motor_parts[j]
+            if low == n:  # the top stage at burnout
+                t = tables[j]
+                mp = Part(mp.name, mp.group, t.final_mass_kg, fwd[j] + t.x_cg_m[0],
+                          t.ixx_kg_m2[0], t.iyy_kg_m2[0], mp.fwd_m, mp.aft_m)  # fmt: skip
+            parts.append(mp)
+        iy, ix, x = _pitch_roll_inertia(parts)
+        coasts.append((iy, ix, max(x - x_rcs, 0.1), 1 if low == n else 0))
+    rcs, m = size_rcs(coasts, radius[-1], RCS_PRESETS[sc.rcs_propellant])
+    out[n - 1][1:] = [rcs, m]
+    return out
+
+
+def _complete_mass_parts(sections, tables, names, groups, fwd, base, inter, radius, base_dir,
+                         motor_parts, gnc=None):  # fmt: skip
     """Add the complete mass model's lines (propulsion.mass_model) to each stage's group as
     point-mass parts (aft: case aft end, fwd: forward end, mid: mid-stage; boil-off in the
-    group of the stage below, at this stage's tank); returns {stage: [MassItem, ...]}."""
+    group of the stage below, at this stage's tank); returns ({stage: [MassItem, ...]},
+    the control hardware's source). The control hardware is booked once: the ``[gnc]``
+    hardware when ``gnc`` flies actuators, else the defaults sized with each stage
+    (:func:`sized_control_hardware`) when ``structures.control_hardware``, else none."""
     from hylaunch.propulsion import mass_model as mm
-    from hylaunch.vehicle.actuators import JetVaneParams, RcsParams, rcs_tank
 
     sc, n, out, t_ign = sections.structures, len(tables), {}, 0.0
-    for k, (s, t) in enumerate(zip(sections.stage, tables, strict=True)):
+    recs = []
+    for s in sections.stage:
         f = s.motor_file and (Path(base_dir) / s.motor_file)
-        rec = dict(mm.motor_file_inputs(str(f.resolve()))) if f and f.is_file() else {}
+        recs.append(dict(mm.motor_file_inputs(str(f.resolve()))) if f and f.is_file() else {})
+    if gnc is not None and gnc.control == "actuators":
+        source = "[gnc]"
+        hw = [gnc.hardware(k + 1) for k in range(n)]
+        ctrl = {k: control_items(h.vanes if h else None, h.throttle if h else None,
+                                 gnc.rcs if k == n - 1 else None, gnc.rcs_propellant_kg, source)
+                for k, h in enumerate(hw)}  # fmt: skip
+    elif sc.control_hardware:
+        source = "sized"
+        sized = sized_control_hardware(sections, tables, names, groups, motor_parts, fwd, radius,
+                                       recs)  # fmt: skip
+        ctrl = {k: control_items(v, None, r, m, "sized") for k, (v, r, m) in sized.items()}
+    else:
+        source, ctrl = "none", {k: [] for k in range(n)}
+    for k, (s, t) in enumerate(zip(sections.stage, tables, strict=True)):
+        rec = dict(recs[k])
         kind, inert = rec.pop("kind", "curve"), rec.pop("inert_kg", t.final_mass_kg)
         rec["burn_time_s"] = rec.get("burn_time_s", t.burn_time_s)
         basic = inert + sum(p.mass_kg for p in groups[names[k]])
         si = mm.StageMassInputs(names[k], kind, length_m=base[k] - fwd[k] + inter[k],
                                 basic_dry_kg=basic, basic_avionics_kg=s.avionics_mass_kg,
                                 burns=s.burns, ignition_after_liftoff_s=t_ign, **rec)  # fmt: skip
-        top = k == n - 1 and sc.control_hardware
-        rcs, gas = (RcsParams(), 2.0) if top else (None, 0.0)
-        tank = rcs_tank(rcs, gas, margin=0.0) if top else None
         items = mm.stage_mass_items(
-            si, sc.maturity, sc.pump_drive,
-            vane_kg=JetVaneParams().mass_kg if sc.control_hardware else 0.0,
-            rcs_kg=tank.tank_mass_kg + tank.pressurant_kg + rcs.dry_mass_kg
-            + 2.0 * rcs.thruster_mass_kg if top else 0.0,
-            rcs_propellant_kg=gas, alloy=get_alloy(sc.material),
+            si, sc.maturity, sc.pump_drive, control=tuple(ctrl[k]), alloy=get_alloy(sc.material),
             safety_factor=sc.safety_factor, min_gauge_m=sc.min_gauge_m,
         )  # fmt: skip
         at = {"aft": base[k] - t.nozzle_length_m, "fwd": fwd[k] + 0.1,
@@ -81,7 +191,7 @@ def _complete_mass_parts(sections, tables, names, groups, fwd, base, inter, radi
             groups[g].append(Part(nm, g, it.mass_kg, c, ix, iy, c - 0.05, c + 0.05))
         out[names[k]] = items
         t_ign += t.burn_time_s + mm.MASS_MODEL_ASSUMPTIONS["staging_s"]
-    return out
+    return out, source
 
 
 def _nose_radius(shape: str, length: float, diameter: float):
@@ -95,6 +205,7 @@ def build_stack(
     base_dir: str | Path = ".",
     motors: list[MotorTable] | None = None,
     aero: bool = True,
+    gnc=None,
 ) -> Stack:
     """Assemble the stack and its configurations from validated sections.
 
@@ -104,6 +215,10 @@ def build_stack(
     base_dir : directory that motor and thrust-curve paths are relative to
     motors : ready MotorTables, one per stage (bypasses the motor files; Table-1 helper)
     aero : attach the semi-empirical aerodynamics (aero.launcher) to each configuration
+    gnc : the flight software's :class:`~hylaunch.gnc.flight_software.GncParams`; with
+        ``control = "actuators"`` the complete mass model books its hardware (the only
+        home of that mass: ``info["control_hardware"] == "[gnc]"``), else it books the
+        defaults sized with each stage
     """
     base_dir = Path(base_dir)
     sc = sections.structures
@@ -274,10 +389,11 @@ def build_stack(
         above = sum(p.mass_kg for gg in groups.values() for p in gg) + sum(
             p.mass_kg for p in motor_parts.values()
         )
-    mass_lines = {}
+    mass_lines, control_source = {}, None
     if sc.mass_model == "complete":
-        mass_lines = _complete_mass_parts(sections, tables, names, groups, fwd, base, inter,
-                                          radius, base_dir)  # fmt: skip
+        mass_lines, control_source = _complete_mass_parts(
+            sections, tables, names, groups, fwd, base, inter, radius, base_dir, motor_parts, gnc
+        )
     layouts = [
         StageLayout(k + 1, names[k], tables[k], fwd[k], base[k], radius[k], sections.stage[k].fins)
         for k in range(n)
@@ -324,7 +440,7 @@ def build_stack(
         {**groups, **{f"motor:{names[k]}": [motor_parts[k]] for k in range(n)}},
         events,
         configs,
-        {"ideal": ideal, "mass_model": mass_lines},
+        {"ideal": ideal, "mass_model": mass_lines, "control_hardware": control_source},
     )
     if aero:
         from hylaunch.aero.launcher import LauncherAero

@@ -30,9 +30,13 @@ class StructuresConfig(Schema):
         "estimated"
     )
     pump_drive: Literal["electric", "gas-generator"] = "electric"
-    # jet vanes on every stage and the RCS on the top stage in the complete model; false
-    # when [gnc] control = "actuators" adds that hardware itself
+    # the complete model's control hardware when [gnc] does not fly actuators: jet vanes on
+    # every stage sized for a side force (a fraction of the thrust) and the RCS on the top
+    # stage sized for the coasts it holds (vehicle.actuator_sizing);
+    # with [gnc] control = "actuators" the model books the [gnc] hardware instead
     control_hardware: bool = True
+    vane_side_force_fraction: float = Field(0.025, gt=0.0, le=0.3)
+    rcs_propellant: Literal["nitrogen", "hydrazine"] = "nitrogen"
 
 
 class FinsConfig(Schema):
