@@ -37,6 +37,7 @@ KEYS = (
     "nav_position_error_m", "nav_velocity_error_m_s", "nav_attitude_error_deg",
     "nav_position_3sigma_m", "nav_velocity_3sigma_m_s", "nav_attitude_3sigma_deg",
     "nav_gps_fixes", "nav_last_gps_fix_s", "mission_achieved", "aborted", "outcome",
+    "outcome_class",
 )  # fmt: skip
 
 
@@ -173,11 +174,7 @@ def print_table(rows: list[dict]) -> None:
             for k in ("perigee_km", "apogee_km", "inclination_deg"):
                 ok = ref is not None and r[k] is not None and ref[k] is not None
                 d[k] = r[k] - ref[k] if ok else None
-            out = (
-                "orbit" if r["aborted"] in ("", None) and r["perigee_km"] else (r["aborted"] or "")
-            )
-            if r.get("outcome"):
-                out = r["outcome"]
+            out = _outcome(r)
             print(f"{r['navigation']:44s} {_f(r['nav_position_error_m'], '9.1f')} "
                   f"{_f(r['nav_position_3sigma_m'], '8.1f')} "
                   f"{_f(r['nav_velocity_error_m_s'], '9.3f')} "
@@ -190,9 +187,18 @@ def print_table(rows: list[dict]) -> None:
 
 
 def _outcome(r: dict) -> str:
-    if r.get("outcome"):
-        return str(r["outcome"])
-    return "orbit" if r.get("aborted") in ("", None) and r.get("perigee_km") else r["aborted"]
+    """The flight's outcome against its file's target (:mod:`hylaunch.analysis.outcome`, the
+    classification of ``hylaunch fly``): ``on target``, ``off target: apogee +1918.2 km
+    outside 5 km``, or the words of any other class; a row recorded without its class says
+    so instead of calling any orbit a success."""
+    cls, words = r.get("outcome_class"), str(r.get("outcome") or "")
+    if cls == "orbit":
+        return "on target"
+    if cls == "off_target_orbit":
+        return words.removeprefix("orbit reached, ")
+    if cls:
+        return words or cls
+    return f"not classified ({r.get('aborted') or words or 'no outcome recorded'})"
 
 
 def markdown(rows: list[dict]) -> str:
