@@ -138,12 +138,13 @@ def test_same_hardware_booked_once_from_gnc_or_defaults(sized_stacks):
     assert from_gnc.info["control_hardware"] == "[gnc]"
     for name, items in default.info["mass_model"].items():
         other = from_gnc.info["mass_model"][name]
-        assert [i.name for i in items] == [i.name for i in other]
+        # the same lines, each naming where its hardware came from
+        assert [i.name.replace("(sized)", "([gnc])") for i in items] == [i.name for i in other]
         assert [i.mass_kg for i in items] == pytest.approx([i.mass_kg for i in other], rel=1e-12)
     assert from_gnc.liftoff_mass_kg == pytest.approx(default.liftoff_mass_kg, rel=1e-12)
     for st in (default, from_gnc):
         for g, parts in st.parts_by_group.items():
-            n_vanes = sum(p.name == "jet vanes and servos" for p in parts)
+            n_vanes = sum(p.name.startswith("jet vanes and servos") for p in parts)
             n_rcs = sum(p.name.startswith("RCS thrusters") for p in parts)
             if g.startswith("stage"):
                 assert n_vanes == 1
@@ -183,10 +184,11 @@ def test_gnc_file_books_its_hardware_once():
     st = case.stack
     assert st.info["control_hardware"] == "[gnc]"
     names = [p.name for ps in st.parts_by_group.values() for p in ps]
-    assert names.count("jet vanes and servos") == 3
+    assert names.count("jet vanes and servos ([gnc])") == 3
+    assert names.count("RCS thrusters and tank ([gnc])") == 1
     assert "rcs (thrusters, ullage, loaded tank)" not in names
     g = case.plan.gnc
-    booked = {n: next(i for i in v if i.name == "jet vanes and servos").mass_kg
+    booked = {n: next(i for i in v if i.name == "jet vanes and servos ([gnc])").mass_kg
               for n, v in st.info["mass_model"].items()}  # fmt: skip
     assert list(booked.values()) == pytest.approx([hw.vanes.mass_kg for hw in g.stages], 1e-12)
 
@@ -203,7 +205,8 @@ def test_sized_defaults_regression():
     )
     st = build_stack(sec, motors=list(table1_motors()), aero=False)
     lines = st.info["mass_model"]
-    vane = [next(i.mass_kg for i in lines[n] if i.name == "jet vanes and servos") for n in lines]
+    name = "jet vanes and servos (sized)"
+    vane = [next(i.mass_kg for i in lines[n] if i.name == name) for n in lines]
     assert vane[2] < vane[1] and vane[2] < vane[0]
     assert vane == pytest.approx(REGRESSION_VANES_KG, rel=1e-6)
     rcs = [i.mass_kg for i in lines["stage3"] if i.name.startswith("RCS")]

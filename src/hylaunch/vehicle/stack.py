@@ -69,26 +69,27 @@ def control_items(vanes, throttle, rcs, rcs_propellant_kg: float, source: str) -
     the stage that carries it the RCS: twelve thrusters, two ullage thrusters and the tank
     shell (:func:`~hylaunch.vehicle.actuators.rcs_tank`, no margin: the load is the
     propellant given), then its propellant and pressurant (no MGA). ``source`` names where
-    the hardware comes from (``"[gnc]"`` or the sizing relations) in each line."""
+    the hardware comes from (``"[gnc]"`` or ``"sized"``) in each line's name and relation,
+    so that the mass table says which one was booked."""
     from hylaunch.propulsion.mass_model import MassItem
     from hylaunch.vehicle.actuators import rcs_tank
 
     out = []
     if vanes is not None:
-        out.append(MassItem("jet vanes and servos", "mechanisms", vanes.mass_kg, "aft",
+        out.append(MassItem(f"jet vanes and servos ({source})", "mechanisms", vanes.mass_kg, "aft",
                             f"{source}: 4 x {vanes.chord_m * 1e3:.0f} x {vanes.span_m * 1e3:.0f}"
                             f" mm vanes, servos {vanes.servo_mass_kg:.2f} kg, ring "
                             f"{vanes.mount_mass_kg:.2f} kg"))  # fmt: skip
     if throttle is not None:
-        out.append(MassItem("throttle valve", "propulsion", throttle.mass_kg, "aft",
+        out.append(MassItem(f"throttle valve ({source})", "propulsion", throttle.mass_kg, "aft",
                             f"{source}: ThrottleParams.mass_kg"))  # fmt: skip
     if rcs is not None:
         tank = rcs_tank(rcs, rcs_propellant_kg, margin=0.0)
         dry = tank.tank_mass_kg + rcs.dry_mass_kg + 2.0 * rcs.thruster_mass_kg
-        out.append(MassItem("RCS thrusters and tank", "propulsion", dry, "fwd",
+        out.append(MassItem(f"RCS thrusters and tank ({source})", "propulsion", dry, "fwd",
                             f"{source}: 14 x {rcs.thruster_mass_kg:.2f} kg ({rcs.thrust_N:.1f}"
                             f" N), tank {tank.tank_mass_kg:.2f} kg"))  # fmt: skip
-        out.append(MassItem(f"RCS propellant and pressurant ({rcs.propellant.name})",
+        out.append(MassItem(f"RCS propellant and pressurant, {rcs.propellant.name} ({source})",
                             "propellant", tank.propellant_kg + tank.pressurant_kg, "fwd",
                             f"{source}: {tank.propellant_kg:.3f} kg + {tank.pressurant_kg:.3f}"
                             " kg gas"))  # fmt: skip
