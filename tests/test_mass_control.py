@@ -217,3 +217,26 @@ def test_sized_defaults_regression():
 # of nitrogen (+ 0.09 kg left in the tank at 2 MPa)
 REGRESSION_VANES_KG = [3.706150, 3.840931, 2.061543]
 REGRESSION_RCS_KG = [3.343312, 1.133975]
+
+
+def test_bad_sizing_keys_name_their_path(tmp_path):
+    """Bad input: the sizing keys are validated with their key path and range; the CLI
+    exits 2 with a one-line error and writes nothing."""
+    import subprocess
+    import sys
+
+    from hylaunch.cases.launcher import load_launcher
+
+    text = SIZED.read_text().replace('motor_file = "', f'motor_file = "{SIZED.parent.as_posix()}/')
+    bad = tmp_path / "bad.toml"
+    bad.write_text(text.replace("[structures]\n", "[structures]\nvane_side_force_fraction = 0.5\n"))
+    with pytest.raises(ConfigError, match="vane_side_force_fraction"):
+        load_launcher(bad)
+    bad.write_text(text.replace("[structures]\n", '[structures]\nrcs_propellant = "steam"\n'))
+    with pytest.raises(ConfigError, match="rcs_propellant"):
+        load_launcher(bad)
+    out = tmp_path / "out"
+    r = subprocess.run([sys.executable, "-m", "hylaunch", "fly", str(bad), "--out", str(out)],
+                       capture_output=True, text=True)  # fmt: skip
+    assert r.returncode == 2 and "rcs_propellant" in r.stderr and "Traceback" not in r.stderr
+    assert not out.exists()
