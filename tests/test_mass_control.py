@@ -195,8 +195,9 @@ def test_gnc_file_books_its_hardware_once():
 
 def test_sized_defaults_regression():
     """Regression: the sized default hardware of the Table-1 launcher with the complete
-    model (the benchmark's copy without [gnc], so that the defaults apply): vanes per stage
-    and the stage-3 RCS, and the invariant that a smaller jet gets lighter vanes."""
+    model (its motors without a [gnc] section, so that the defaults apply): vanes per stage,
+    the stage-3 RCS and the stage masses; and the invariant that the smallest jet gets the
+    lightest vanes."""
     from hylaunch.vehicle.stack import build_stack, table1_motors, table1_sections
     from hylaunch.vehicle.stage_config import StructuresConfig
 
@@ -211,6 +212,12 @@ def test_sized_defaults_regression():
     assert vane == pytest.approx(REGRESSION_VANES_KG, rel=1e-6)
     rcs = [i.mass_kg for i in lines["stage3"] if i.name.startswith("RCS")]
     assert rcs == pytest.approx(REGRESSION_RCS_KG, rel=1e-6)
+    # the stage masses they end up in (structure and added lines; lift-off)
+    summ = st.summary()
+    assert [s["structure_kg"] for s in summ["stages"]] == pytest.approx(
+        [137.31814, 78.89205, 41.98001], rel=1e-6
+    )
+    assert summ["liftoff_mass_kg"] == pytest.approx(4609.1453, rel=1e-7)
 
 
 # sized on this code: 78 x 59, 80 x 60 and 48 x 36 mm vanes; 31.8 N thrusters and 1.05 kg
