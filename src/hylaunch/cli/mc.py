@@ -16,17 +16,38 @@ from typing import Annotated
 
 import typer
 
-_SEED = "campaign seed (default: the dispersion file's, else 0)"
-_WORKERS = "local worker processes [-] (default: the CPU count)"
+_SEED = "campaign seed, an integer >= 0 (default: the dispersion file's, else 0)"
+_WORKERS = "local worker processes [-], 1 to 1024 (default: the CPU count)"
 _SCHED = (
     "address of a running Dask scheduler, e.g. tcp://127.0.0.1:8786 "
     "(default: a local cluster of --workers processes)"
 )
 _KINDS = "flight file (launcher, sounding rocket, rigid body)"
 
-_BATCH = "flights per task [-] (default: a tenth of N, capped per flight kind)"
+_BATCH = "flights per task [-], at least 1 (default: a tenth of N, capped per flight kind)"
 
 Int = int | None
+
+#: ranges of the integer options, checked by :func:`check_counts` [-]
+N_RANGE = (1, 10_000_000)
+WORKERS_RANGE = (1, 1024)
+
+
+def check_counts(n: int, seed: Int, workers: Int, batch_size: Int) -> None:
+    """The integer options in their ranges, before any work: one line naming the option, the
+    value and the range (:class:`hylaunch.errors.InputError`)."""
+    from hylaunch.errors import InputError
+
+    for key, value, (lo, hi) in (
+        ("--n", n, N_RANGE),
+        ("--seed", seed, (0, None)),
+        ("--workers", workers, WORKERS_RANGE),
+        ("--batch-size", batch_size, (1, None)),
+    ):
+        if value is None or (value >= lo and (hi is None or value <= hi)):
+            continue
+        span = f"in [{lo}, {hi}]" if hi is not None else f">= {lo}"
+        raise InputError(f"{key} = {value}: must be an integer {span}")
 
 
 def mc(
@@ -36,45 +57,42 @@ def mc(
     ],
     n: Annotated[
         int,
-        typer.Option("--n", metavar="N", min=1, max=10_000_000, help="number of flights [-]"),
+        typer.Option("--n", metavar="N", help="number of flights [-], 1 to 10,000,000"),
     ],
     out: Annotated[Path, typer.Option("--out", metavar="DIR", help="campaign directory (created)")],
-    seed: Annotated[Int, typer.Option("--seed", metavar="N", min=0, help=_SEED)] = None,
-    workers: Annotated[
-        Int, typer.Option("--workers", metavar="N", min=1, max=1024, help=_WORKERS)
-    ] = None,
+    seed: Annotated[Int, typer.Option("--seed", metavar="N", help=_SEED)] = None,
+    workers: Annotated[Int, typer.Option("--workers", metavar="N", help=_WORKERS)] = None,
     scheduler: Annotated[
         str | None, typer.Option("--scheduler", metavar="ADDRESS", help=_SCHED)
     ] = None,
     resume: Annotated[
         bool, typer.Option("--resume", help="complete the campaign in --out")
     ] = False,
-    batch_size: Annotated[
-        Int, typer.Option("--batch-size", metavar="N", min=1, help=_BATCH)
-    ] = None,
-    no_progress: Annotated[bool, typer.Option("--no-progress", help="no progress bar")] = False,
-    no_plots: Annotated[bool, typer.Option("--no-plots", help="no figures")] = False,
+    batch_size: Annotated[Int, typer.Option("--batch-size", metavar="N", help=_BATCH)] = None,
+    progress: Annotated[
+        bool, typer.Option("--progress/--no-progress", help="progress bar on stderr")
+    ] = True,
+    plots: Annotated[bool, typer.Option("--plots/--no-plots", help="write the PNG figures")] = True,
     as_json: Annotated[bool, typer.Option("--json", help="print the statistics as JSON")] = False,
 ) -> None:
     """Fly N dispersed flights of FILE and write the runs table, statistics, plots and KML."""
+    from hylaunch.cli.fly import output_folder
     from hylaunch.io.config import check_file
     from hylaunch.studies.montecarlo.dispersions import load_campaign
     from hylaunch.studies.montecarlo.report import write_report
     from hylaunch.studies.montecarlo.runner import run_campaign, validate_nominal
 
+    check_counts(n, seed, workers, batch_size)
     check_file(file, "FILE")
     check_file(dispersions, "DISPERSIONS")
-    if out.exists() and not out.is_dir():
-        from hylaunch.errors import InputError
-
-        raise InputError(f"--out {out}: exists and is not a directory")
+    output_folder(str(out))
     campaign = load_campaign(file, dispersions, seed)
     validate_nominal(campaign)
     result = run_campaign(
         file, dispersions, n, out, workers=workers, scheduler=scheduler, resume=resume,
-        batch_size=batch_size, progress=not no_progress, campaign=campaign,
+        batch_size=batch_size, progress=progress, campaign=campaign,
     )  # fmt: skip
-    stats = write_report(campaign, result.table_path, out, plots=not no_plots)
+    stats = write_report(campaign, result.table_path, out, plots=plots)
     if as_json:
         print(json.dumps(stats, indent=2))
         return
