@@ -263,10 +263,23 @@ class GuidanceTick:
         last = getattr(self, "_g_out", None)
         same = getattr(self, "_g_spec", None) is self.spec
         self._g_out, self._g_spec = (t, new.d_I, new.peg, new.w_I if chord else None), self.spec
-        if new.peg is not None or last is None or last[2] is not None or not same:
+        if new.peg is not None or self.steer is None:
             return new
-        span = t - last[0]
-        if span <= 1e-9 or self.steer is None:
+        if same:
+            if last is None or last[2] is not None:
+                return new
+            span = t - last[0]
+        elif self.steer.peg is None and not self.spec.slow:
+            # a new phase after a law's steering (the stage-1 burnout into its coast): the
+            # steering in force runs one period behind its law; the new law's direction
+            # handed over as it is would step forward by that period's turn and the next
+            # tick's turn stall for it (an angular acceleration of (turn - w T) 6 / T^2,
+            # 50 deg/s^2 for 1.1 deg/s at 10 Hz, against the 2 deg/s^2 of a coasting stack
+            # on its RCS); it is reached one guidance period later, as within a phase
+            span = 1.0 / self.p.guidance_rate_hz
+        else:
+            return new
+        if span <= 1e-9:
             return new
         t_s = t + self.p.guidance_delay_s
         d0, _, w0 = self.steer.at(t_s)
