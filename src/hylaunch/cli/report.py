@@ -12,13 +12,34 @@ from typing import Annotated
 
 import typer
 
+REPORT_SUFFIXES = (".html", ".htm")
+
+
+def report_target(out: Path | None) -> None:
+    """``--out`` checked before any work: an ``.html`` file (never one of the flight's other
+    outputs, such as ``summary.json``) in an existing folder, not a folder itself. Errors are
+    one line naming ``--out`` (:class:`hylaunch.errors.InputError`)."""
+    from hylaunch.errors import InputError
+
+    if out is None:
+        return
+    if out.is_dir():
+        raise InputError(f"--out = {str(out)!r}: is a folder; name the .html file to write")
+    if out.suffix.lower() not in REPORT_SUFFIXES:
+        raise InputError(f"--out = {str(out)!r}: must name an .html file (the report page)")
+    parent = out.parent if str(out.parent) else Path(".")
+    if not parent.is_dir():
+        raise InputError(f"--out = {str(out)!r}: the folder {str(parent)!r} does not exist")
+
 
 def report(
     directory: Annotated[Path, typer.Argument(metavar="DIR", help="output directory of fly")],
     out: Annotated[
         Path | None,
         typer.Option(
-            "--out", metavar="FILE", help="report file to write (default: DIR/report.html)"
+            "--out",
+            metavar="FILE",
+            help="report file to write, an .html file (default: DIR/report.html)",
         ),
     ] = None,
 ) -> None:
@@ -26,6 +47,7 @@ def report(
     from hylaunch.io.manifest import check_outputs, write_manifest
     from hylaunch.report.html import write_report
 
+    report_target(out)
     status = check_outputs(directory)["status"]
     path = write_report(directory, out)
     if path.resolve().parent == directory.resolve():
