@@ -475,11 +475,187 @@ def mc_rocketpy() -> dict[str, str]:
     return {"mc_rocketpy.md": text}
 
 
+#: flights of each launcher campaign the docs quote (the issue's N); the environment variable
+#: MC_LAUNCHERS_N overrides it for a trial of the generator (never committed at another N)
+MC_LAUNCHERS_N = 1000
+#: (flight file, its dispersion file, label) of the launcher campaigns
+MC_LAUNCHERS = (
+    (f"{EX}/seed_launcher.toml", f"{EX}/dispersions/seed_launcher.toml", "Table-1 launcher"),
+    (f"{EX}/seed_launcher_400km.toml", f"{EX}/dispersions/seed_launcher_400km.toml",
+     "400 km variant"),
+)  # fmt: skip
+#: the insertion scatter of both campaigns, written beside the snippet
+MC_LAUNCHERS_PLOT = "mc_launchers_insertion.png"
+
+
+def launcher_campaign_summary(table, success: tuple[str, ...], first: int = 3) -> dict:
+    """What the docs quote of a launcher campaign's runs table (a pandas DataFrame).
+
+    Returns the outcome counts, the success count, the mean and sample standard deviation
+    (ddof = 1) of perigee [km], apogee [km] and inclination [deg] over the runs whose
+    outcome is in ``success`` (the runs on target), and the first ``first`` runs that are
+    not on target: (run, outcome, error class, message or outcome detail).
+    """
+    import numpy as np
+
+    on = table[table["outcome"].isin(success)]
+    spread = {}
+    for c in ("perigee_km", "apogee_km", "inclination_deg"):
+        v = np.asarray(on[c], dtype=float)
+        v = v[np.isfinite(v)]
+        spread[c] = (float(v.mean()) if v.size else float("nan"),
+                     float(v.std(ddof=1)) if v.size > 1 else float("nan"), int(v.size))  # fmt: skip
+    off = table[~table["outcome"].isin(success)].sort_values("run").head(first)
+    misses = []
+    for _, r in off.iterrows():
+        text = r["error_message"] if r["outcome"] == "failure" else r["outcome_detail"]
+        misses.append((int(r["run"]), str(r["outcome"]), str(r["error_class"] or "-"),
+                       str(text or "-")))  # fmt: skip
+    counts = table["outcome"].value_counts()
+    return {"n": len(table), "outcomes": {str(k): int(v) for k, v in counts.items()},
+            "successes": len(on), "spread": spread, "misses": misses}  # fmt: skip
+
+
+def _insertion_plot(tables: list, labels: list[str], path: Path, boxes=None) -> None:
+    """Perigee against apogee of every run that reached a bound orbit, one panel per
+    campaign, coloured by outcome class; ``boxes``: per campaign, (target altitude [km],
+    perigee tolerance [km], apogee tolerance [km]) drawn as the on-target box, or None."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    fig, axes = plt.subplots(1, len(tables), figsize=(6 * len(tables), 5), squeeze=False)
+    boxes = boxes or [None] * len(tables)
+    for ax, t, label, box in zip(axes[0], tables, labels, boxes, strict=True):
+        for cls in sorted(t["outcome"].unique()):
+            sub = t[t["outcome"] == cls]
+            pe, ap = (np.asarray(sub[c], dtype=float) for c in ("perigee_km", "apogee_km"))
+            ok = np.isfinite(pe) & np.isfinite(ap)
+            if ok.any():
+                ax.plot(ap[ok], pe[ok], ".", ms=3, label=f"{cls} ({int(ok.sum())})")
+        title = f"{label}: {len(t)} dispersed flights"
+        if box is not None:  # the axes keep the points' range: an edge off it is not drawn
+            h, dp, da = box
+            ax.relim()
+            ax.autoscale_view()
+            ax.autoscale(False)
+            ax.plot([h - da, h + da, h + da, h - da, h - da], [h - dp, h - dp, h + dp, h + dp,
+                    h - dp], "k--", lw=0.8, label="on-target box")  # fmt: skip
+            title += f"\non target: perigee {h:g} +- {dp:g} km, apogee {h:g} +- {da:g} km"
+        ax.ticklabel_format(useOffset=False)
+        ax.set_xlabel("apogee [km]")
+        ax.set_ylabel("perigee [km]")
+        ax.set_title(title, fontsize=10)
+        ax.legend(fontsize=8)
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def mc_launchers(n: int | None = None, gen_dir: Path | None = None) -> dict[str, str]:
+    """The launcher campaigns at N flights each (``MC_LAUNCHERS_N``): ``hylaunch mc FILE
+    DISPERSIONS --n N --out DIR`` in a child process on the machine's cores, for the
+    Table-1 launcher and the 400 km variant; outcomes, success probability with its 95 %
+    Wilson interval, insertion spread on target, the first runs off target, wall time and
+    CPU (the hylaunch process and its worker processes, from the rusage of waited-for
+    children), the load average, and one warm flight of each flown in this process for the
+    cost of a flight alone. Writes the insertion scatter to ``gen_dir``."""
+    import os
+    import resource
+    import subprocess
+    import time
+
+    import pyarrow.parquet as pq
+
+    from hylaunch.studies.montecarlo.dispersions import load_campaign
+    from hylaunch.studies.montecarlo.outcomes import success_classes
+    from hylaunch.studies.montecarlo.report import mission_circularise, mission_mode
+    from hylaunch.studies.montecarlo.runner import run_batch
+
+    n = n or int(os.environ.get("MC_LAUNCHERS_N", MC_LAUNCHERS_N))
+    gen_dir = gen_dir or ROOT / "docs" / "gen"
+    cores = os.cpu_count() or 1
+
+    def children_cpu() -> float:
+        ru = resource.getrusage(resource.RUSAGE_CHILDREN)
+        return ru.ru_utime + ru.ru_stime
+
+    rows, miss_rows, tables, labels, timing, boxes = [], [], [], [], [], []
+    with tempfile.TemporaryDirectory() as tmp:
+        for k, (file, disp, label) in enumerate(MC_LAUNCHERS):
+            out = Path(tmp) / f"mc{k}"
+            args = ["mc", file, disp, "--n", str(n), "--out", str(out), "--no-progress"]
+            load0 = os.getloadavg()
+            t0, c0 = time.perf_counter(), children_cpu()
+            subprocess.run([sys.executable, "-m", "hylaunch", *args], cwd=ROOT, check=True,
+                           capture_output=True, text=True)  # fmt: skip
+            wall, cpu = time.perf_counter() - t0, children_cpu() - c0
+            load1 = os.getloadavg()
+            stats = json.loads((out / "statistics.json").read_text())
+            t = pq.read_table(out / "runs.parquet").to_pandas()
+            camp = load_campaign(ROOT / file, ROOT / disp)
+            success = success_classes("launcher", mission_mode(camp), mission_circularise(camp))
+            run_batch(camp, 0, 1)  # warm: kernels, tables, the flight software's caches
+            c1 = time.process_time()
+            run_batch(camp, 1, 2)
+            warm = time.process_time() - c1
+            summ = launcher_campaign_summary(t, success)
+            tol = camp.outcome
+            boxes.append((camp.flight["mission"]["target_altitude_m"] / 1e3,
+                          tol.perigee_tolerance_km, tol.apogee_tolerance_km))  # fmt: skip
+            tables.append(t)
+            labels.append(label)
+            lo, hi = stats["success_ci95"]
+            outcomes = ", ".join(f"{c} {m}" for c, m in summ["outcomes"].items())
+            sp = summ["spread"]
+
+            def ms(c, d=2, sp=sp):
+                m, s, _ = sp[c]
+                return f"{m:.{d}f} +- {s:.3g}"
+
+            rows.append([f"{label} (`{Path(file).name}`)", outcomes,
+                         f"{stats['success_probability']:.3f} [{lo:.3f}, {hi:.3f}]",
+                         ms("perigee_km"), ms("apogee_km"), ms("inclination_deg", 4)])  # fmt: skip
+            for run_i, cls, err, msg in summ["misses"]:
+                miss_rows.append([label, str(run_i), cls, err, msg.replace("|", "/")])
+            timing.append([label, f"{wall:.0f} s ({n / wall:.2f} flights/s)",
+                           f"{cpu:.0f} s = {cpu / n * 1e3:.0f} ms per flight",
+                           f"{cpu / cores:.0f} s", f"{warm * 1e3:.0f} ms",
+                           f"{load0[0]:.1f} -> {load1[0]:.1f}"])  # fmt: skip
+        _insertion_plot(tables, labels, gen_dir / MC_LAUNCHERS_PLOT, boxes)
+    what = (f"{n} dispersed flights each, on a local cluster of {cores} worker processes "
+            f"(the machine's cores)")  # fmt: skip
+    text = f"{what}; the spreads are the mean +- the standard deviation of the runs on target.\n\n"
+    text += table(["campaign", "outcomes", "success probability [95 % interval]",
+                   "perigee [km]", "apogee [km]", "inclination [deg]"], rows)  # fmt: skip
+    text += "\nThe first runs off target in each campaign (run, class, error, message):\n\n"
+    text += (table(["campaign", "run", "outcome", "error class", "message or detail"], miss_rows)
+             if miss_rows else "none: every run reached the orbit on target.\n")  # fmt: skip
+    text += (f"\nTime of the whole command (cluster start, each worker's imports and kernel "
+             f"loading, the flights, the merge and the report), on a machine with {cores} "
+             f"cores:\n\n")  # fmt: skip
+    text += table(["campaign", "wall", "CPU of hylaunch and its workers",
+                   f"CPU / {cores} (wall on idle cores, at least)",
+                   "CPU of one warm flight in one process", "load average before -> after"],
+                  timing)  # fmt: skip
+    shown = " ".join(["mc", MC_LAUNCHERS[0][0], MC_LAUNCHERS[0][1], "--n", str(n),
+                      "--out", "DIR", "--no-progress"])  # fmt: skip
+    text += (f"\n<small>Produced by tools/docs_numbers.py (mc_launchers): `hylaunch {shown}` "
+             f"and the same for {MC_LAUNCHERS[1][0]} with {MC_LAUNCHERS[1][1]}; figure "
+             f"{MC_LAUNCHERS_PLOT}.</small>\n")  # fmt: skip
+    return {"mc_launchers.md": text}
+
+
 #: the Monte Carlo benchmark as the docs run it: its default 10,000 sounding-rocket flights on
-#: the machine's cores, no launcher campaign; RocketPy's MonteCarlo at the same N is its own
-#: generator (bench_mc_rocketpy: some 20 minutes of both cores)
+#: the machine's cores, no launcher campaign; RocketPy's MonteCarlo is its own generator
 BENCH_MC = ("--skip-launcher", "--skip-rocketpy")
-BENCH_MC_ROCKETPY = ("--only-rocketpy",)
+#: RocketPy's MonteCarlo costs some 0.3 s of CPU per flight: the benchmark's default (the
+#: sounding-rocket campaign's 10,000) is some 50 minutes of CPU, which a shared 2-core
+#: machine does not give in an hour; the docs quote both codes at 2000 flights each
+BENCH_MC_ROCKETPY = ("--only-rocketpy", "--n-rocketpy", "2000")
 
 
 #: RocketPy's own progress and file messages, and the closing JSON of bench_mc.py: left out
@@ -522,6 +698,7 @@ STUDIES: dict[str, Callable[[], dict[str, str]]] = {
     "mc_dropped_bodies": mc_dropped_bodies,
     "mc_impact_check": mc_impact_check,
     "mc_rocketpy": mc_rocketpy,
+    "mc_launchers": mc_launchers,
 }
 
 # ----------------------------------------------------------------------------- timings
