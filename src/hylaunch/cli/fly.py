@@ -202,7 +202,9 @@ def fly(
     """Fly a flight file (a launcher to orbit, a sounding rocket or a rigid-body case) and
     write the results."""
     from hylaunch.cases.flight_file import load_flight
+    from hylaunch.io.config import check_file
 
+    check_file(file, "FILE")  # named as the other commands name their file argument
     out = output_folder(out_dir)
     flight = load_flight(file)
     try:
