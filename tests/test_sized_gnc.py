@@ -21,13 +21,14 @@ def _is_control(name: str) -> bool:
 
 def test_sized_gnc_file_validates_and_keeps_the_sized_vehicle():
     """Invariant (fast, no flight): the actuator file validates with control = "actuators",
-    flies the sizer's motor files, payload, fairing and steering unchanged, and books the
-    control hardware once: with control_hardware = false the complete mass model adds no
-    vane or RCS line, and [gnc] adds one vane set to every stage and one RCS module to the
-    top stage. Every other part of the stack (structures, motors, complete-model items
-    other than the growth allowance, which is taken on the booked items) weighs the same
-    as in the sized file, to round-off (1e-9 kg), the interstages (sized on the mass they
-    carry) within 0.5 %, and the only new part is the stage-2 fins."""
+    flies the sizer's motor files, steering, payload, fairing and structures unchanged, and
+    books the control hardware once, from [gnc]: every control line of its complete mass
+    model is a "([gnc])" line (the sized file's are "(sized)"), one vane set on every stage
+    and the RCS on the top stage only, each stage with one control-hardware growth line.
+    Every other part of the stack (structures, motors, complete-model items other than the
+    growth allowances, which are taken on the booked items) weighs the same as in the sized
+    file, to round-off (1e-9 kg), the interstages (sized on the mass they carry) within
+    0.5 %, and the only new part is the stage-2 fins."""
     from hylaunch.cases.launcher import load_launcher
 
     g, i = (tomllib.loads(f.read_text()) for f in (GNC_FILE, IDEAL_FILE))
@@ -35,17 +36,24 @@ def test_sized_gnc_file_validates_and_keeps_the_sized_vehicle():
     assert [s["motor_file"] for s in g["stage"]] == [s["motor_file"] for s in i["stage"]]
     for key in ("guidance", "payload", "fairing", "site", "environment"):
         assert g[key] == i[key], key
-    assert g["structures"] == {**i["structures"], "control_hardware": False}
+    assert {k: v for k, v in g["structures"].items() if k != "control_hardware"} == {
+        k: v for k, v in i["structures"].items() if k != "control_hardware"
+    }
 
     case_g, case_i = load_launcher(GNC_FILE), load_launcher(IDEAL_FILE)
     assert case_g.plan.gnc.control == "actuators"
-    for items in case_g.stack.info["mass_model"].values():
-        assert not [it.name for it in items if _is_control(it.name)]
+    assert case_g.stack.info["control_hardware"] == "[gnc]"
+    assert case_i.stack.info["control_hardware"] == "sized"
     names = [lay.name for lay in case_g.stack.stages]
-    for k, stage in enumerate(names):
-        ctl = [p.name for p in case_g.stack.parts_by_group[stage] if _is_control(p.name)]
-        expected = ["jet vanes and servos"] + (["rcs"] if k == len(names) - 1 else [])
-        assert [n.split(" ")[0] for n in ctl] == [e.split(" ")[0] for e in expected], ctl
+    for case, source in ((case_g, "([gnc])"), (case_i, "(sized)")):
+        for k, stage in enumerate(names):
+            ctl = [p.name for p in case.stack.parts_by_group[stage] if _is_control(p.name)]
+            assert all(n.endswith(source) for n in ctl), ctl
+            assert sum(n.startswith("jet vanes") for n in ctl) == 1, ctl
+            assert any(n.startswith("RCS") for n in ctl) == (k == len(names) - 1), ctl
+            growth = [p.name for p in case.stack.parts_by_group[stage]
+                      if p.name.startswith("mass growth allowance, control hardware")]  # fmt: skip
+            assert len(growth) == 1, (stage, growth)
 
     def others(case):
         return {
