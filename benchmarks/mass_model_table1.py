@@ -46,6 +46,7 @@ def complete_copy(text: str, maturity: str, base: Path) -> str:
 def fly(case, label: str) -> dict:
     """Fly a case in 6-DOF: margin [m/s] and the orbit at insertion."""
     from hylaunch.analysis.launcher import analyse_mission
+    from hylaunch.analysis.outcome import target_of
     from hylaunch.studies.ascent import ascent_margin
 
     t0 = time.perf_counter()
@@ -53,8 +54,10 @@ def fly(case, label: str) -> dict:
     margin, res = ascent_margin(case.stack, case.environment, case.plan)
     out = {"margin_m_s": margin}
     if res is not None:
-        summ, _, _ = analyse_mission(res, case.environment, case.stack, case.config.payload.mass_kg)
+        summ, _, _ = analyse_mission(res, case.environment, case.stack, case.config.payload.mass_kg,
+                                     target=target_of(case.config.mission))  # fmt: skip
         out.update({k: summ[k] for k in ("perigee_km", "apogee_km", "orbit_class", "outcome",
+                                         "outcome_class",
                                          "insertion_mass_kg", "stage_inert_fraction")})  # fmt: skip
     print(f"  {label}: {time.perf_counter() - t0:.1f} s", file=sys.stderr, flush=True)
     return out
@@ -104,7 +107,7 @@ def main(argv=None) -> int:
                                        for r in (rb, rf)) + " |")  # fmt: skip
     print(f"| outcome | {rb.get('outcome')} | {rf.get('outcome')} |")
     m = rf["margin_m_s"]
-    verdict = "reaches" if m >= 0 and rf.get("outcome") == "orbit" else "does not reach"
+    verdict = "reaches" if m >= 0 and rf.get("outcome_class") == "orbit" else "does not reach"
     print(
         f"\nTable 1 with a complete mass model ({a.maturity}) and the shipped program "
         f"{verdict} the 400 km orbit: margin {m:+.0f} m/s (basic: {rb['margin_m_s']:+.0f} m/s)."
@@ -119,6 +122,7 @@ def retune(case, evals: int, maturity: str) -> None:
     from dataclasses import replace
 
     from hylaunch.analysis.launcher import analyse_mission
+    from hylaunch.analysis.outcome import target_of
     from hylaunch.studies.ascent import SEARCH_LIMITS, tune_ascent
 
     t0 = time.perf_counter()
@@ -141,12 +145,13 @@ def retune(case, evals: int, maturity: str) -> None:
         print("no flight completed")
         return
     summ, _, _ = analyse_mission(res, case.environment, replace(case).stack,
-                                 case.config.payload.mass_kg)  # fmt: skip
+                                 case.config.payload.mass_kg,
+                                 target=target_of(case.config.mission))  # fmt: skip
     print(
         f"margin {m:+.0f} m/s; orbit {summ['perigee_km']:.1f} x {summ['apogee_km'] or 0:.1f} km; "
         f"outcome: {summ['outcome']}; violations: {summ['constraint_violations'] or 'none'}"
     )
-    verdict = "reaches" if m >= 0 and summ["outcome"] == "orbit" else "does not reach"
+    verdict = "reaches" if m >= 0 and summ["outcome_class"] == "orbit" else "does not reach"
     print(
         f"\nTable 1 with a complete mass model ({maturity}), program re-tuned, {verdict} "
         f"the 400 km orbit: margin {m:+.0f} m/s."

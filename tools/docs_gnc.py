@@ -522,7 +522,7 @@ def gnc_loop() -> dict[str, str]:
         if not s.get("aborted") and s.get("perigee_km") is not None:
             orbit = f"{s['perigee_km']:.2f} x {s['apogee_km']:.2f} km"
             inc = f"{s['inclination_deg']:.4f} deg"
-        if s.get("outcome") == "orbit" and s.get("margin_dv_m_s") is not None:
+        if s.get("outcome_class") == "orbit" and s.get("margin_dv_m_s") is not None:
             left = f"{s['margin_dv_m_s']:.0f} m/s, {g(s['margin_propellant_kg'], 3)} kg"
         sat = s.get("actuator_saturation_s")
         rows.append([f"`{file.rsplit('/', 1)[1]}`", str(s.get("aborted") or s["outcome"]),
