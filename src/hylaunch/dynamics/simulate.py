@@ -307,6 +307,9 @@ def simulate(
         g_of.check(t, x, g_prev)
         if loop is not None and not loop.agrees(t, x, g_prev):
             loop = None  # an event's compiled form is not its function
+        # a component that flies the stretches between its Python ticks compiled
+        ticks = _compiled_ticks(components, fast, evs, g_of, env, opt, rail_dir, n_budget,
+                                steps_per_s) if loop is None and opt.compiled else None  # fmt: skip
         # arming (Event.armed_after_phase / arm_time_s): crossings count only once armed
         phase_ok = [ev.armed_after_phase != phase0 for ev in evs]
         time_ok = [ev.arm_time_s is None or ev.arm_time_s <= t for ev in evs]
@@ -340,6 +343,12 @@ def simulate(
                     continue
                 if step is not None:  # an event changed sign in it: handled below
                     h_try = step.h
+            elif ticks is not None:
+                ls = LoopState(t, x, f0, h, err_prev, rejected, n_steps, next_out, ts[-1],
+                               g_prev, armed, time_ok, phase_ok, arm_times)  # fmt: skip
+                if ticks.advance(ls, next_tick, state, ts, xs, cmds):
+                    t, x, f0, h, err_prev = ls.t, ls.x, ls.f0, ls.h, ls.err_prev
+                    rejected, n_steps, g_prev = ls.rejected, ls.n_steps, ls.g_prev
             if step is None:  # the Python loop's step (also after the compiled loop's PYTHON)
                 while arm_times and arm_times[0] <= t + 1e-12 * max(1.0, abs(t)):
                     arm_times.pop(0)
@@ -468,6 +477,20 @@ def simulate(
     except RangeError as exc:
         raise fail(str(exc), exc.quantity, t) from None
     return build_trajectory(vehicle, env, ts, xs, cmds, records, fast=fast)
+
+
+def _compiled_ticks(components, fast, evs, g_of, env, opt, rail_dir, n_budget, steps_per_s):
+    """The object that flies whole stretches between the components' Python ticks in one
+    compiled call (a component's ``compiled_ticks`` factory; the flight software's
+    :class:`hylaunch.gnc.fsw_tickloop.TickLoop`), or None. Same flight either way."""
+    if fast is None:
+        return None
+    for c in components:
+        make = getattr(c, "compiled_ticks", None)
+        if make is not None:
+            return make(components, fast, evs, g_of, env, opt, rail_dir, n_budget,
+                        steps_per_s, STEPS_GRACE, H_FLOOR_REL)  # fmt: skip
+    return None
 
 
 def _check_finite(f: np.ndarray, msg: str, t: float, fail) -> None:

@@ -50,6 +50,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -59,6 +60,7 @@ from hylaunch.gnc.autopilot import AutopilotDesign
 from hylaunch.gnc.fsw_autopilot import AutopilotTick
 from hylaunch.gnc.fsw_guidance import FAR, GuidanceTick, Steering, Vec
 from hylaunch.gnc.fsw_record import TickLog
+from hylaunch.gnc.fsw_tickloop import TickLoop
 from hylaunch.gnc.navigation import TrueStateNavigation
 from hylaunch.vehicle import actuators as act
 from hylaunch.vehicle.actuator_command import NO_ACTUATION, ActuatorCommand
@@ -227,6 +229,7 @@ class _Component:
 
     def __init__(self, name: str, rate_hz: float, fn, init) -> None:
         self.name, self.rate_hz, self._fn, self._init = name, float(rate_hz), fn, init
+        self.compiled_ticks = None  # factory of the compiled stretches (simulate())
 
     def initial_output(self):
         return self._init()
@@ -329,11 +332,10 @@ class FlightSoftware(GuidanceTick, AutopilotTick, TickLog):
         # in a long coast the navigation publishes at the coast rate: a faster guidance
         # would re-read the same estimate (and cut the integration at every tick)
         g_rate = min(self.p.guidance_rate_hz, rate) if spec.slow else self.p.guidance_rate_hz
-        return [
-            *navs,
-            _Component("guidance", g_rate, self._guidance, dict),
-            _Component("autopilot", rate, self._autopilot, lambda: {"act": NO_ACTUATION}),
-        ]
+        ap = _Component("autopilot", rate, self._autopilot, lambda: {"act": NO_ACTUATION})
+        # the autopilot ticks between two guidance ticks in one compiled call
+        ap.compiled_ticks = partial(TickLoop.make, self)
+        return [*navs, _Component("guidance", g_rate, self._guidance, dict), ap]
 
     def _rcs_for(self, cfg, period: float) -> act.RcsParams:
         """The RCS with its pitch/yaw arm from the configuration's cg at its initial mass."""
