@@ -484,7 +484,8 @@ MC_LAUNCHERS = (
     (f"{EX}/seed_launcher_400km.toml", f"{EX}/dispersions/seed_launcher_400km.toml",
      "400 km variant"),
 )  # fmt: skip
-#: the insertion scatter of both campaigns, written beside the snippet
+#: the insertion scatter of both campaigns, written to docs/img (docs/gen is not part of the
+#: built site: the pages include its snippets, they do not link to it)
 MC_LAUNCHERS_PLOT = "mc_launchers_insertion.png"
 
 
@@ -555,14 +556,14 @@ def _insertion_plot(tables: list, labels: list[str], path: Path, boxes=None) -> 
     plt.close(fig)
 
 
-def mc_launchers(n: int | None = None, gen_dir: Path | None = None) -> dict[str, str]:
+def mc_launchers(n: int | None = None, img_dir: Path | None = None) -> dict[str, str]:
     """The launcher campaigns at N flights each (``MC_LAUNCHERS_N``): ``hylaunch mc FILE
     DISPERSIONS --n N --out DIR`` in a child process on the machine's cores, for the
     Table-1 launcher and the 400 km variant; outcomes, success probability with its 95 %
     Wilson interval, insertion spread on target, the first runs off target, wall time and
     CPU (the hylaunch process and its worker processes, from the rusage of waited-for
     children), the load average, and one warm flight of each flown in this process for the
-    cost of a flight alone. Writes the insertion scatter to ``gen_dir``."""
+    cost of a flight alone. Writes the insertion scatter to ``img_dir`` (docs/img)."""
     import os
     import resource
     import subprocess
@@ -576,7 +577,8 @@ def mc_launchers(n: int | None = None, gen_dir: Path | None = None) -> dict[str,
     from hylaunch.studies.montecarlo.runner import run_batch
 
     n = n or int(os.environ.get("MC_LAUNCHERS_N", MC_LAUNCHERS_N))
-    gen_dir = gen_dir or ROOT / "docs" / "gen"
+    img_dir = img_dir or ROOT / "docs" / "img"
+    img_dir.mkdir(parents=True, exist_ok=True)
     cores = os.cpu_count() or 1
 
     def children_cpu() -> float:
@@ -625,7 +627,7 @@ def mc_launchers(n: int | None = None, gen_dir: Path | None = None) -> dict[str,
                            f"{cpu:.0f} s = {cpu / n * 1e3:.0f} ms per flight",
                            f"{cpu / cores:.0f} s", f"{warm * 1e3:.0f} ms",
                            f"{load0[0]:.1f} -> {load1[0]:.1f}"])  # fmt: skip
-        _insertion_plot(tables, labels, gen_dir / MC_LAUNCHERS_PLOT, boxes)
+        _insertion_plot(tables, labels, img_dir / MC_LAUNCHERS_PLOT, boxes)
     what = (f"{n} dispersed flights each, on a local cluster of {cores} worker processes "
             f"(the machine's cores)")  # fmt: skip
     text = f"{what}; the spreads are the mean +- the standard deviation of the runs on target.\n\n"
@@ -645,7 +647,7 @@ def mc_launchers(n: int | None = None, gen_dir: Path | None = None) -> dict[str,
                       "--out", "DIR", "--no-progress"])  # fmt: skip
     text += (f"\n<small>Produced by tools/docs_numbers.py (mc_launchers): `hylaunch {shown}` "
              f"and the same for {MC_LAUNCHERS[1][0]} with {MC_LAUNCHERS[1][1]}; figure "
-             f"{MC_LAUNCHERS_PLOT}.</small>\n")  # fmt: skip
+             f"docs/img/{MC_LAUNCHERS_PLOT}.</small>\n")  # fmt: skip
     return {"mc_launchers.md": text}
 
 
