@@ -362,3 +362,31 @@ def test_render_report_outcome_and_escaping():
         assert text in gnc, text
     assert "4426.5 kg" in page
     assert not re.search(r'(src|href)="(https?:)?//', page)
+
+
+def test_render_report_off_target_orbit():
+    """Regression of the page source: a viable orbit off its target (the classification of
+    hylaunch.analysis.outcome on a constructed 402 x 2322 km orbit for a 400 km target) is
+    flagged as a mission not achieved with the error and its tolerance; the criteria
+    section lists the class and the tolerances it was judged against."""
+    from hylaunch.analysis.outcome import OrbitTarget, launcher_outcome_keys
+    from hylaunch.report.html import render_report
+
+    summary = {
+        "name": "off target",
+        "viable_orbit": True,
+        "osculating_orbit_viable": True,
+        "orbit_class": "orbit",
+        "perigee_km": 402.3,
+        "apogee_km": 2322.5,
+        "inclination_deg": 45.001,
+        "constraint_violations": [],
+        "aborted": "",
+    }
+    summary.update(launcher_outcome_keys(summary, OrbitTarget(400e3, 45.0)))
+    page = render_report(summary)
+    assert 'class="badge bad"' in page
+    assert "mission NOT achieved: orbit reached, off target: apogee +1922.5 km outside 5 km" in page
+    crit = page.split("Acceptance criteria and outcome")[1].split("</section>")[0]
+    for text in ("outcome class", "off_target_orbit", "apogee tolerance on target", "400.0"):
+        assert text in crit, text
