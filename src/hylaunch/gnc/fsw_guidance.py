@@ -192,6 +192,18 @@ class GuidanceTick:
                     va, wa = air_velocity_I(y, fc), (0.0, 0.0, 0.0)
                 d = _unit(tuple((1.0 - k) * d0[i] + k * va[i] for i in range(3)))
                 w = tuple((1.0 - k) * w0[i] + k * wa[i] for i in range(3))
+                last = getattr(self, "_g_out", None)
+                if 0.0 < k < 1.0 and last is not None and last[2] is None and (
+                        getattr(self, "_g_spec", None) is sp):  # fmt: skip
+                    # the blend's weight moves with q: d' has the part k' (va - d0), which
+                    # the weighted rates leave out (a deg/s as PEG takes over from the
+                    # velocity, the command's rate stepping at every tick); the rate is
+                    # the chord of the turn since the last tick, as for a law without one
+                    dt = t - last[0]
+                    if dt > 1e-9:
+                        c = np.cross(last[1], d) / dt
+                        w = (float(c[0]), float(c[1]), float(c[2]))
+                        chord = True
             if fc.qbar_Pa > 0.0 and fc.airspeed_m_s > 1.0:
                 va = air_velocity_I(y, fc)
                 d = load_relief(d, va, fc.qbar_Pa, self.p.q_alpha_limit(sp.cfg.stage))
