@@ -68,8 +68,9 @@ def test_phase_change_hands_over_a_uniform_turn_without_a_step_invariant():
     across the change of phase to the coast, to 1e-6 rad (the Hermite chord of a uniform
     rotation), and its rate within 1e-3 relative. Handed over as it is, the new phase's
     direction stepped forward by that period's turn (w T, 1.9 mrad) and the next tick's
-    turn stalled for it: 6 (turn - w T) / T^2 of angular acceleration, 50 deg/s^2 against
-    the 2 deg/s^2 the coasting stack's RCS gives."""
+    turn stalled for it: 6 (turn - w T) / T^2 of angular acceleration, about 50 deg/s^2,
+    where the Table-1 stack coasting on its RCS has 0.3 deg/s^2 (183 N m over 32,700 kg
+    m^2)."""
     w0 = math.radians(1.1)
     t_change = 0.8
     ts, angles, rates = _uniform_turn_across_a_phase_change(w0, t_change)

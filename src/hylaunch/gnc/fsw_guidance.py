@@ -286,8 +286,9 @@ class GuidanceTick:
             # steering in force runs one period behind its law; the new law's direction
             # handed over as it is would step forward by that period's turn and the next
             # tick's turn stall for it (an angular acceleration of (turn - w T) 6 / T^2,
-            # 50 deg/s^2 for 1.1 deg/s at 10 Hz, against the 2 deg/s^2 of a coasting stack
-            # on its RCS); it is reached one guidance period later, as within a phase
+            # about 50 deg/s^2 for 1.1 deg/s at 10 Hz, where the Table-1 stack coasting on
+            # its RCS has 0.3: 183 N m over 32,700 kg m^2); it is reached one guidance
+            # period later, as within a phase
             span = 1.0 / self.p.guidance_rate_hz
         else:
             return new
