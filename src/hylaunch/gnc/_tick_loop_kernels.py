@@ -150,8 +150,9 @@ def steering_at(st, t, out):
 @_jit
 def _tick(t, x, sv, qc, st_a, st_b, kk, cs, rec, mas, grid, rows, cdc_s, ds, ep, at, wt,
           cv, row):  # fmt: skip
-    """One autopilot tick at (t, x): updates sv and cv in place, fills row; returns
-    (status, tau, dl): status 1 when the tick has no compiled form here."""
+    """One autopilot tick at (t, x) (x: the navigated state): updates sv and cv in place,
+    fills row; returns (status, tau, dl): status 1 when the tick has no compiled form
+    here."""
     no = np.zeros(1)
     nd = np.zeros((1, 4))
     st = st_a if t >= qc[Q_TSTEER] else st_b
@@ -244,6 +245,15 @@ def _tick(t, x, sv, qc, st_a, st_b, kk, cs, rec, mas, grid, rows, cdc_s, ds, ep,
     sv[S_ULL] = ull
     sv[S_USED], sv[S_TRCS], sv[S_FLOW] = used, t, flow
     return 0, tau, dl
+
+
+@_jit
+def tick(t, x, sv, qc, st_a, st_b, kk, cs, rec, mas, grid, rows, cdc_s, ds, ep, at, wt, cv,
+         row):  # fmt: skip
+    """One autopilot tick (:func:`_tick`) on its own; returns the status (0: row filled)."""
+    st, _, _ = _tick(t, x, sv, qc, st_a, st_b, kk, cs, rec, mas, grid, rows, cdc_s, ds, ep, at,
+                     wt, cv, row)  # fmt: skip
+    return st
 
 
 @_jit

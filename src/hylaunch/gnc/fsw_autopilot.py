@@ -24,6 +24,7 @@ from hylaunch.gnc.allocation import AllocationResult, allocate, vane_box
 from hylaunch.gnc.attitude import attitude_error, body_axes_I, commanded_axes
 from hylaunch.gnc.autopilot import autopilot_step, design_gains
 from hylaunch.gnc.fsw_guidance import Vec, _dot, _unit
+from hylaunch.gnc.fsw_tickloop import compiled_tick
 from hylaunch.gnc.linear import flight_point_from_configuration
 from hylaunch.vehicle import actuators as act
 from hylaunch.vehicle.actuator_command import ActuatorCommand
@@ -41,6 +42,10 @@ class AutopilotTick:
         p = self.p
         T = self._period
         y = self._nav_state(commands, x)
+        if fk.ENABLED:  # the whole tick in one compiled call (same floats)
+            out = compiled_tick(self, t, y)
+            if out is not None:
+                return out
         dI, sI, wI = self.steering_at(t)
         shaped = self._ramp_from is not None
         if shaped:

@@ -29,6 +29,7 @@ from hylaunch.dynamics.events import crossed
 from hylaunch.gnc import _fsw_kernels as fk
 from hylaunch.gnc import _tick_loop_kernels as tk
 from hylaunch.gnc.navigation.interface import NavEstimate, TrueStateNavigation
+from hylaunch.vehicle import _launcher_kernels as lk
 from hylaunch.vehicle import actuators as act
 from hylaunch.vehicle.actuator_command import ActuatorCommand
 
@@ -37,8 +38,22 @@ BUFFER_SAMPLES = 64
 ENABLED = True
 
 
+_STEERINGS: dict = {}  # id: (Steering, its array), the last few (Steering is immutable)
+
+
 def _steering_array(st) -> np.ndarray:
     """A held :class:`~hylaunch.gnc.fsw_guidance.Steering` as the kernel's ``G_*`` layout."""
+    hit = _STEERINGS.get(id(st))
+    if hit is not None and hit[0] is st:
+        return hit[1]
+    a = _steering_new(st)
+    if len(_STEERINGS) >= 8:
+        _STEERINGS.clear()
+    _STEERINGS[id(st)] = (st, a)
+    return a
+
+
+def _steering_new(st) -> np.ndarray:
     a = np.zeros(tk.N_G)
     a[tk.G_S : tk.G_S + 3] = st.s_I
     if st.peg is not None:  # Steering.at: the solution's direction, the held starboard
@@ -115,62 +130,6 @@ class TickLoop:
         return TickLoop(fsw, components, fast, events, event_values, env, options, budget,
                         rate, grace, floor_rel)  # fmt: skip
 
-    def _phase(self, t: float):
-        """(tick constants, phase constants qc, the vanes flag) or None without a compiled
-        tick in the current phase."""
-        f = self.fsw
-        sp, p = f.spec, f.p
-        if f._ramp_from is not None or f.steer is None or f.steer_prev is None:
-            return None
-        cfg = sp.cfg
-        hw = p.hardware(cfg.stage)
-        if hw is not None and hw.throttle is not None and sp.burning:
-            return None
-        vanes = hw.vanes if (hw is not None and sp.burning) else None
-        T = f._period
-        delay = min(p.computation_delay_s, T)
-        kc = f._tick_constants(cfg, hw, vanes, delay, T)
-        if kc is None:
-            return None
-        rcs = f._rcs
-        qc = np.zeros(tk.N_Q)
-        qc[tk.Q_T], qc[tk.Q_DELAY], qc[tk.Q_BURN] = T, delay, 1.0 if sp.burning else 0.0
-        qc[tk.Q_TMS], qc[tk.Q_TS0] = sp.t_motor_start_s, sp.t_start_s
-        est = f._est
-        if sp.burning and est is not None and est.samples:
-            t_s = est.samples[-1][0]
-            qc[tk.Q_HASEST], qc[tk.Q_EST_T] = 1.0, t_s
-            # motor_time at the sample's own time is its tau_eq (the flow term is zero)
-            qc[tk.Q_EST_TAU], qc[tk.Q_EST_FLOW] = f.motor_time(t_s), est.scale.flow
-            if t_s > t:
-                return None
-        qc[tk.Q_RCS_KG] = p.rcs_propellant_kg
-        qc[tk.Q_RMAX : tk.Q_RMAX + 3] = rcs.max_torque_N_m
-        qc[tk.Q_ULLAGE], qc[tk.Q_ULL_N] = 1.0 if sp.ullage else 0.0, p.ullage_thrust_N
-        qc[tk.Q_ISP], qc[tk.Q_G0] = rcs.propellant.isp_s, act.G0
-        qc[tk.Q_HASV] = 1.0 if vanes is not None else 0.0
-        qc[tk.Q_HW] = 1.0 if self._fast._hardware else 0.0
-        qc[tk.Q_TSTEER] = f.t_steer
-        return kc, qc, vanes is not None, delay, T
-
-    def _state(self) -> np.ndarray:
-        f = self.fsw
-        sv = np.zeros(tk.N_S)
-        sv[tk.S_INT : tk.S_INT + 3] = f.integral
-        sv[tk.S_SAT : tk.S_SAT + 3] = getattr(f, "_sat", (False, False, False))
-        last = getattr(f, "_d_used", None)
-        if last is not None:
-            sv[tk.S_HASLAST] = 1.0
-            sv[tk.S_LAST : tk.S_LAST + 3] = last
-        sv[tk.S_SERVO : tk.S_SERVO + 8] = [v for s in f.servo for v in s]
-        sv[tk.S_DCMD : tk.S_DCMD + 4] = f.delta_cmd
-        sv[tk.S_CARRY : tk.S_CARRY + 3] = f.rcs_carry
-        sv[tk.S_RCS : tk.S_RCS + 3] = f.rcs_cmd
-        sv[tk.S_ULL] = f.ullage_cmd
-        sv[tk.S_USED], sv[tk.S_TRCS], sv[tk.S_FLOW] = f.rcs_used_kg, f.t_rcs, f.rcs_flow_kg_s
-        sv[tk.S_THR] = f.throttle
-        return sv
-
     def advance(self, ls, next_tick: list, state: dict, ts: list, xs: list, cmds: list) -> bool:
         """Fly the compiled stretch from the loop state ``ls`` (a
         :class:`~hylaunch.dynamics.fastloop.LoopState`, updated) with ``next_tick`` (the
@@ -185,7 +144,7 @@ class TickLoop:
         if (t_stop != n_ap or n_g - t_stop <= margin or arm - t_stop <= margin
                 or self._t_end - t_stop <= margin or self._off == n_g):  # fmt: skip
             return False
-        ph = self._phase(t)
+        ph = phase_constants(self.fsw, t, self._fast._hardware)
         if ph is None:
             return False
         (kk, arrays, ds), qc, has_v, delay, T = ph
@@ -201,7 +160,7 @@ class TickLoop:
         iv = np.array([ls.n_steps, int(ls.rejected), self._budget, 0, 0], dtype=np.int64)
         x = np.array(ls.x, dtype=float)
         f0 = np.array(ls.f0, dtype=float)
-        sv = self._state()
+        sv = fsw_state(f)
         armed = np.array(ls.armed, dtype=np.int64)
         armed[self._py] = 0  # evaluated in Python after the stretch
         g_prev = np.array(ls.g_prev, dtype=float)
@@ -240,76 +199,187 @@ class TickLoop:
         ri = 0
         for j in range(n):
             if ri < m and rows_l[ri][tk.R_SAMPLE] == j:
-                cur = self._replay(rows_l[ri], cur, has_v, delay, T)
+                v = rows_l[ri]
+                xv = v[tk.R_X : tk.R_X + 13]
+                nav = NavEstimate(
+                    v[tk.R_T],
+                    (xv[0], xv[1], xv[2]),
+                    (xv[3], xv[4], xv[5]),
+                    (xv[6], xv[7], xv[8], xv[9]),
+                    (xv[10], xv[11], xv[12]),
+                )
+                cur = {**cur, "nav": nav}
+                cur = {**cur, **replay(f, v, has_v, delay, T)}
                 ri += 1
             cmds.append(cur)
         state["cmd"] = cur
         return True
 
-    def _replay(self, v: list, cur: dict, has_v: bool, delay: float, T: float) -> dict:
-        """The flight software's state, held command and log row after the tick of row
-        ``v``, as ``FlightSoftware._autopilot`` sets them; returns the commands mapping."""
-        f = self.fsw
-        sp, p = f.spec, f.p
-        t = v[tk.R_T]
-        xv = v[tk.R_X : tk.R_X + 14]
-        cur = {**cur, "nav": NavEstimate(t, (xv[0], xv[1], xv[2]), (xv[3], xv[4], xv[5]),
-                                         (xv[6], xv[7], xv[8], xv[9]),
-                                         (xv[10], xv[11], xv[12]))}  # fmt: skip
-        o = v[tk.R_O : tk.R_O + fk.N_O]
-        f._d_used = (o[0], o[1], o[2])
-        f.integral = (o[9], o[10], o[11])
-        a = o[fk.O_AL : fk.O_AL + 19]
-        sat = (a[13] > 0.5, a[14] > 0.5, a[15] > 0.5)
-        clip = (a[16] > 0.5, a[17] > 0.5, a[18] > 0.5)
-        f._sat = sat
-        nt = int(o[fk.O_NT])
-        taus = tuple(o[fk.O_TAU : fk.O_TAU + nt])
-        dd = o[fk.O_DEF : fk.O_DEF + 20]
-        rows = ((dd[0], dd[1], dd[2], dd[3]), (dd[4], dd[5], dd[6], dd[7]),
-                (dd[8], dd[9], dd[10], dd[11]), (dd[12], dd[13], dd[14], dd[15]),
-                (dd[16], dd[17], dd[18], dd[19]))  # fmt: skip
-        deltas = rows[:nt]
-        e = o[fk.O_END : fk.O_END + 8]
-        servo = [(e[0], e[1]), (e[2], e[3]), (e[4], e[5]), (e[6], e[7])]
-        new_cmd = (a[0], a[1], a[2], a[3]) if has_v else (0.0, 0.0, 0.0, 0.0)
-        w = o[fk.O_ON : fk.O_PROP + 1]
-        on, mean = (w[0], w[1], w[2]), (w[3], w[4], w[5])
-        f.rcs_carry = (w[6], w[7], w[8])
-        empty = v[tk.R_EMPTY] > 0.5
-        ull = p.ullage_thrust_N if (sp.ullage and not empty) else 0.0
-        flow = v[tk.R_FLOW]
-        f.rcs_used_kg, f.t_rcs, f.rcs_flow_kg_s = v[tk.R_USED], t, flow
-        thr0 = f.throttle
-        err = (o[3], o[4], o[5])
-        cmd = ActuatorCommand(t, taus, deltas, t + delay, f.rcs_cmd, mean, f.ullage_cmd, ull,
-                              (thr0, f.throttle), T, err)  # fmt: skip
-        f.rcs_cmd, f.ullage_cmd, f.delta_cmd = mean, ull, new_cmd
-        f.servo, f.t_servo = servo, t + T
-        f.last_act = cmd
-        f.act_t.append(t)
-        f.act_cmds.append(cmd)
-        # FlightSoftware._log_tick, the same row
-        sol = f.peg_sol if sp.kind == "peg" else None
-        cut = (math.nan, math.nan)
-        if sol:
-            hit = getattr(f, "_cut_log", None)
-            if hit is None or hit[0] is not sol:
-                hit = (sol, (np.linalg.norm(sol.r_cut_I) - f.env.planet.a_m,
-                             float(np.linalg.norm(sol.v_cut_I))))  # fmt: skip
-                f._cut_log = hit
-            cut = hit[1]
-        f.log_mode.append(sp.kind)
-        f.log.append((
-            t, sp.cfg.stage or 0, *deltas[0], *new_cmd, e[1], e[3], e[5], e[7],
-            sat[0] or clip[0], sat[1] or clip[1], sat[2] or clip[2], o[6], o[7], o[8],
-            a[7], a[8], a[9], a[10], a[11], a[12], *err, *on, f.rcs_used_kg, thr0,
-            sol.tgo_s - (t - sol.t_ref_s) if sol else math.nan,
-            sol.t_cutoff_s if sol else math.nan, cut[0], cut[1],
-            ull, v[tk.R_QBAR], math.degrees(math.hypot(v[tk.R_ALPHA], v[tk.R_BETA])),
-            float(empty),
-        ))  # fmt: skip
-        return {**cur, "act": cmd, "mass_flow_kg_s": flow}
+
+def phase_constants(fsw, t: float, hardware: bool):
+    """(tick constants, phase constants qc (layout ``Q_*``), vanes in the jet, delay [s],
+    period [s]) of the flight software's current phase, or None when its tick has no
+    compiled form (command shaping, a throttle, no compiled gain schedule); ``hardware``:
+    the plant flies the held actuator command. The phase's part is kept while the phase
+    lasts, the burn estimator's part while its last sample does."""
+    f = fsw
+    if f._ramp_from is not None or f.steer is None or f.steer_prev is None:
+        return None
+    sp, rcs, period = f.spec, f._rcs, f._period
+    hit = getattr(f, "_tl_phase", None)
+    if hit is None or not (hit[0] is sp and hit[1] is rcs and hit[2] == period
+                           and hit[3] == hardware):  # fmt: skip
+        hit = (sp, rcs, period, hardware, _phase_constants(f, hardware))
+        f._tl_phase = hit
+        f._tl_est = None
+    out = hit[4]
+    if out is None:
+        return None
+    qc = out[1]
+    est = f._est
+    if sp.burning and est is not None and est.samples:
+        last = est.samples[-1]
+        he = getattr(f, "_tl_est", None)
+        if he is None or not (he[0] is est and he[1] is last and he[2] is est.scale):
+            t_s = last[0]
+            # motor_time at the sample's own time is its tau_eq (the flow term is zero)
+            he = (est, last, est.scale, (1.0, t_s, f.motor_time(t_s), est.scale.flow))
+            f._tl_est = he
+        qc[tk.Q_HASEST], qc[tk.Q_EST_T], qc[tk.Q_EST_TAU], qc[tk.Q_EST_FLOW] = he[3]
+    else:
+        qc[tk.Q_HASEST] = 0.0
+    qc[tk.Q_TSTEER] = f.t_steer
+    return out
 
 
-__all__ = ["TickLoop"]
+def _phase_constants(f, hardware: bool):
+    sp, p = f.spec, f.p
+    cfg = sp.cfg
+    hw = p.hardware(cfg.stage)
+    if hw is not None and hw.throttle is not None and sp.burning:
+        return None
+    vanes = hw.vanes if (hw is not None and sp.burning) else None
+    T = f._period
+    delay = min(p.computation_delay_s, T)
+    kc = f._tick_constants(cfg, hw, vanes, delay, T)
+    if kc is None:
+        return None
+    rcs = f._rcs
+    qc = np.zeros(tk.N_Q)
+    qc[tk.Q_T], qc[tk.Q_DELAY], qc[tk.Q_BURN] = T, delay, 1.0 if sp.burning else 0.0
+    qc[tk.Q_TMS], qc[tk.Q_TS0] = sp.t_motor_start_s, sp.t_start_s
+    qc[tk.Q_RCS_KG] = p.rcs_propellant_kg
+    qc[tk.Q_RMAX : tk.Q_RMAX + 3] = rcs.max_torque_N_m
+    qc[tk.Q_ULLAGE], qc[tk.Q_ULL_N] = 1.0 if sp.ullage else 0.0, p.ullage_thrust_N
+    qc[tk.Q_ISP], qc[tk.Q_G0] = rcs.propellant.isp_s, act.G0
+    qc[tk.Q_HASV] = 1.0 if vanes is not None else 0.0
+    qc[tk.Q_HW] = 1.0 if hardware else 0.0
+    return kc, qc, vanes is not None, delay, T
+
+
+def fsw_state(fsw) -> np.ndarray:
+    """The flight software's tick state as the kernel's ``S_*`` layout."""
+    f = fsw
+    sv = np.zeros(tk.N_S)
+    sv[tk.S_INT : tk.S_INT + 3] = f.integral
+    sv[tk.S_SAT : tk.S_SAT + 3] = getattr(f, "_sat", (False, False, False))
+    last = getattr(f, "_d_used", None)
+    if last is not None:
+        sv[tk.S_HASLAST] = 1.0
+        sv[tk.S_LAST : tk.S_LAST + 3] = last
+    sv[tk.S_SERVO : tk.S_SERVO + 8] = [v for s in f.servo for v in s]
+    sv[tk.S_DCMD : tk.S_DCMD + 4] = f.delta_cmd
+    sv[tk.S_CARRY : tk.S_CARRY + 3] = f.rcs_carry
+    sv[tk.S_RCS : tk.S_RCS + 3] = f.rcs_cmd
+    sv[tk.S_ULL] = f.ullage_cmd
+    sv[tk.S_USED], sv[tk.S_TRCS], sv[tk.S_FLOW] = f.rcs_used_kg, f.t_rcs, f.rcs_flow_kg_s
+    sv[tk.S_THR] = f.throttle
+    return sv
+
+
+def replay(fsw, v: list, has_v: bool, delay: float, T: float) -> dict:
+    """Set the flight software's state, held command and log row after the tick of row
+    ``v`` (layout ``R_*``) as ``FlightSoftware._autopilot`` sets them; returns the
+    autopilot's output (held command and thruster flow)."""
+    f = fsw
+    sp, p = f.spec, f.p
+    t = v[tk.R_T]
+    o = v[tk.R_O : tk.R_O + fk.N_O]
+    f._d_used = (o[0], o[1], o[2])
+    f.integral = (o[9], o[10], o[11])
+    a = o[fk.O_AL : fk.O_AL + 19]
+    sat = (a[13] > 0.5, a[14] > 0.5, a[15] > 0.5)
+    clip = (a[16] > 0.5, a[17] > 0.5, a[18] > 0.5)
+    f._sat = sat
+    nt = int(o[fk.O_NT])
+    taus = tuple(o[fk.O_TAU : fk.O_TAU + nt])
+    dd = o[fk.O_DEF : fk.O_DEF + 20]
+    rows = ((dd[0], dd[1], dd[2], dd[3]), (dd[4], dd[5], dd[6], dd[7]),
+            (dd[8], dd[9], dd[10], dd[11]), (dd[12], dd[13], dd[14], dd[15]),
+            (dd[16], dd[17], dd[18], dd[19]))  # fmt: skip
+    deltas = rows[:nt]
+    e = o[fk.O_END : fk.O_END + 8]
+    servo = [(e[0], e[1]), (e[2], e[3]), (e[4], e[5]), (e[6], e[7])]
+    new_cmd = (a[0], a[1], a[2], a[3]) if has_v else (0.0, 0.0, 0.0, 0.0)
+    w = o[fk.O_ON : fk.O_PROP + 1]
+    on, mean = (w[0], w[1], w[2]), (w[3], w[4], w[5])
+    f.rcs_carry = (w[6], w[7], w[8])
+    empty = v[tk.R_EMPTY] > 0.5
+    ull = p.ullage_thrust_N if (sp.ullage and not empty) else 0.0
+    flow = v[tk.R_FLOW]
+    f.rcs_used_kg, f.t_rcs, f.rcs_flow_kg_s = v[tk.R_USED], t, flow
+    thr0 = f.throttle
+    err = (o[3], o[4], o[5])
+    cmd = ActuatorCommand(t, taus, deltas, t + delay, f.rcs_cmd, mean, f.ullage_cmd, ull,
+                          (thr0, f.throttle), T, err)  # fmt: skip
+    f.rcs_cmd, f.ullage_cmd, f.delta_cmd = mean, ull, new_cmd
+    f.servo, f.t_servo = servo, t + T
+    f.last_act = cmd
+    f.act_t.append(t)
+    f.act_cmds.append(cmd)
+    # FlightSoftware._log_tick, the same row
+    sol = f.peg_sol if sp.kind == "peg" else None
+    cut = (math.nan, math.nan)
+    if sol:
+        hit = getattr(f, "_cut_log", None)
+        if hit is None or hit[0] is not sol:
+            hit = (sol, (np.linalg.norm(sol.r_cut_I) - f.env.planet.a_m,
+                         float(np.linalg.norm(sol.v_cut_I))))  # fmt: skip
+            f._cut_log = hit
+        cut = hit[1]
+    f.log_mode.append(sp.kind)
+    f.log.append((
+        t, sp.cfg.stage or 0, *deltas[0], *new_cmd, e[1], e[3], e[5], e[7],
+        sat[0] or clip[0], sat[1] or clip[1], sat[2] or clip[2], o[6], o[7], o[8],
+        a[7], a[8], a[9], a[10], a[11], a[12], *err, *on, f.rcs_used_kg, thr0,
+        sol.tgo_s - (t - sol.t_ref_s) if sol else math.nan,
+        sol.t_cutoff_s if sol else math.nan, cut[0], cut[1],
+        ull, v[tk.R_QBAR], math.degrees(math.hypot(v[tk.R_ALPHA], v[tk.R_BETA])),
+        float(empty),
+    ))  # fmt: skip
+    return {"act": cmd, "mass_flow_kg_s": flow}
+
+
+def compiled_tick(fsw, t: float, y: np.ndarray) -> dict | None:
+    """``FlightSoftware._autopilot`` at t on the navigated state ``y`` (14,) in one
+    compiled call (:func:`hylaunch.gnc._tick_loop_kernels.tick`) and the replay of its
+    row; None when the tick has no compiled form here (the Python tick runs)."""
+    if not ENABLED:
+        return None
+    from hylaunch.dynamics.eom import _cached_environment_arrays
+
+    ea = _cached_environment_arrays(fsw.env)
+    ph = phase_constants(fsw, t, False) if ea is not None else None
+    if ph is None:
+        return None
+    (kk, arrays, ds), qc, has_v, delay, T = ph
+    row = np.empty(tk.N_R)
+    st = tk.tick(float(t), np.ascontiguousarray(y, dtype=float), fsw_state(fsw), qc,
+                 _steering_array(fsw.steer), _steering_array(fsw.steer_prev), kk, *arrays, ds,
+                 *ea, np.zeros(lk.N_CV), row)  # fmt: skip
+    if st != 0:
+        return None
+    return replay(fsw, row.tolist(), has_v, delay, T)
+
+
+__all__ = ["TickLoop", "compiled_tick", "fsw_state", "phase_constants", "replay"]
