@@ -15,8 +15,13 @@ over them of the least of 5 runs of 500 calls, Python call overhead included). T
 is what a flight with this step and tick structure costs even with no Python between the
 kernels.
 
+``--python-ticks`` flies every autopilot tick on the flight software's Python path (the
+reference of the compiled stretches between guidance ticks, ``hylaunch.gnc.fsw_tickloop``):
+the same flight, bit for bit, at the cost of the Python ticks; ``--both`` times the warm
+flight both ways in this process, one after the other.
+
     python benchmarks/bench_profile_flight.py [FILE] [--top N] [--sort tottime|cumtime]
-        [--repeat N] [--no-profile] [--floor]
+        [--repeat N] [--no-profile] [--floor] [--python-ticks | --both]
 """
 
 from __future__ import annotations
@@ -39,7 +44,12 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=1, help="unprofiled warm flights (default 1)")
     ap.add_argument("--no-profile", action="store_true", help="only the timed warm flights")
     ap.add_argument("--floor", action="store_true", help="kernel calls x cost per call")
+    ap.add_argument("--python-ticks", action="store_true", help="the Python autopilot ticks")
+    ap.add_argument("--both", action="store_true", help="warm flights compiled and Python ticks")
     args = ap.parse_args()
+    import hylaunch.gnc.fsw_tickloop as tickloop
+
+    tickloop.ENABLED = not args.python_ticks
     from hylaunch.cases.launcher import load_launcher
     from hylaunch.mission import fly_mission
 
@@ -51,16 +61,22 @@ def main() -> None:
     c0 = time.process_time()
     fly()
     print(f"first flight (compile or load kernels): {time.process_time() - c0:.2f} s CPU")
-    cpu = []
-    for _ in range(max(1, args.repeat)):
-        c0 = time.process_time()
-        fly()
-        cpu.append(time.process_time() - c0)
-    cpu.sort()
-    print(
-        f"warm flight: {cpu[0]:.2f} s CPU least, {cpu[len(cpu) // 2]:.2f} s median of "
-        f"{len(cpu)} (process time, no profiler)"
-    )
+    for ticks in ["compiled", "Python"] if args.both else [None]:
+        if ticks is not None:
+            tickloop.ENABLED = ticks == "compiled"
+            fly()  # warm on this path
+        cpu = []
+        for _ in range(max(1, args.repeat)):
+            c0 = time.process_time()
+            fly()
+            cpu.append(time.process_time() - c0)
+        cpu.sort()
+        what = "" if ticks is None else f" ({ticks} autopilot ticks)"
+        print(
+            f"warm flight{what}: {cpu[0]:.2f} s CPU least, {cpu[len(cpu) // 2]:.2f} s median "
+            f"of {len(cpu)} (process time, no profiler)"
+        )
+    tickloop.ENABLED = not args.python_ticks
     if args.floor:
         floor(fly)
     if args.no_profile:
