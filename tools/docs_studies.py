@@ -654,8 +654,8 @@ def mc_launchers(n: int | None = None, img_dir: Path | None = None) -> dict[str,
 #: the Monte Carlo benchmark as the docs run it: its default 10,000 sounding-rocket flights on
 #: the machine's cores, no launcher campaign; RocketPy's MonteCarlo is its own generator
 BENCH_MC = ("--skip-launcher", "--skip-rocketpy")
-#: RocketPy's MonteCarlo costs some 0.3 s of CPU per flight: the benchmark's default (the
-#: sounding-rocket campaign's 10,000) is some 50 minutes of CPU, which a shared 2-core
+#: RocketPy's MonteCarlo costs about 0.27 s of CPU per flight: the benchmark's default (the
+#: sounding-rocket campaign's 10,000) is some 45 minutes of CPU, which a shared 2-core
 #: machine does not give in an hour; the docs quote both codes at 2000 flights each
 BENCH_MC_ROCKETPY = ("--only-rocketpy", "--n-rocketpy", "2000")
 
