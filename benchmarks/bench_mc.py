@@ -17,11 +17,12 @@ Timed, each in a fresh campaign directory:
    example over a flat Earth, the dispersions both codes express), ``--n-rocketpy`` flights
    (default: the sounding-rocket campaign's N), in its parallel mode on the same number of
    worker processes as ours (``simulate(parallel=True, n_workers=W)``, which needs the
-   ``multiprocess`` package; serial when it is missing or W = 1), then hylaunch's campaign
-   on the same rocket and workers: wall and CPU time (this process and its finished child
-   processes) of each, the ratios, and the apogee's mean and standard deviation from each
-   with their standard errors (normal samples: s / sqrt(n) and s / sqrt(2 n)) and the
-   difference in units of the standard error of the difference (the test's bound is 4.5).
+   ``multiprocess`` package of the ``bench`` extra; serial when it is missing or W = 1),
+   then hylaunch's campaign on the same rocket and workers: wall and CPU time (this process
+   and its finished child processes) of each, the ratios, and the apogee's mean and standard
+   deviation from each with their standard errors (normal samples: s / sqrt(n) and
+   s / sqrt(2 n)) and the difference in units of the standard error of the difference
+   (the test's bound is 4.5).
 
 Prints one line per measurement and a JSON summary at the end. ``--only-rocketpy`` runs
 part 4 alone.
