@@ -168,8 +168,8 @@ def test_400km_ideal_loop_variant_reaches_the_circular_orbit():
     variant of the family in its ideal-loop form, flown end to end at the file's
     tolerances, circularises at 400 km (J2 makes the osculating apsides differ from the
     two-body target by up to ~10 km) with 10 kg, at less than half the Table-1 lift-off
-    mass. The shipped actuator file is flown by tests/test_gnc_loop.py."""
-    path = EXAMPLES / "missions" / "seed_launcher_400km_ideal.toml"
+    mass. The family's actuator file is examples/missions/seed_launcher_400km_scaled.toml."""
+    path = EXAMPLES / "missions" / "seed_launcher_400km_scaled_ideal.toml"
     fl = fly_launcher(validate_launcher(read_toml(path), path))
     s = fl.summary
     assert s["last_burn_end"] == "circularised" and s["viable_orbit"]

@@ -160,7 +160,7 @@ def test_fairing_on_dynamic_pressure(stack):
     from hylaunch.mission import dynamic_pressure_Pa
 
     root = Path(__file__).resolve().parents[1]
-    path = root / "examples" / "missions" / "seed_launcher_400km_ideal.toml"
+    path = root / "examples" / "missions" / "seed_launcher_400km_scaled_ideal.toml"
     data = read_toml(path)
     data["mission"]["fairing_qbar_Pa"] = 20.0  # q is 55 Pa when the fairing becomes next
     case = validate_launcher(data, path)

@@ -100,3 +100,37 @@ def test_sized_design_reaches_orbit_with_gnc_in_the_loop():
     assert s["rcs_depleted_at_s"] is None
     assert s["rcs_propellant_kg"] < fl.case.plan.gnc.rcs_propellant_kg
     assert s["margin_dv_m_s"] > 0.0
+
+
+EXAMPLES = SIZED.parents[1]
+SHIPPED = EXAMPLES / "seed_launcher_400km.toml"
+SHIPPED_IDEAL = EXAMPLES / "missions" / "seed_launcher_400km_ideal.toml"
+
+
+def _body(path: Path, motor_dir: str) -> str:
+    """The launcher file from its ``kind`` line on, its motor paths reduced to the name."""
+    text = path.read_text(encoding="utf-8")
+    text = text[text.index('kind = "launcher"') :]
+    return text.replace(f'motor_file = "{motor_dir}', 'motor_file = "')
+
+
+def test_shipped_400km_files_are_the_sized_design():
+    """Invariant (fast, no flight): the shipped 400 km example is the sized design flown with
+    the flight software, sized/400km/sized_launcher_gnc.toml, and its ideal-loop form the
+    sizer's own sized_launcher.toml: the same text from the ``kind`` line on, the motor
+    paths aside (the files in ``motors/sized400_stageK.toml`` beside them, byte-identical
+    to the sizer's ``sized_stageK.toml``), so that a re-sizing not carried into them fails
+    here; the loaded stacks weigh the same (1e-9 kg)."""
+    from hylaunch.cases.launcher import load_launcher
+
+    for k in (1, 2, 3):
+        shipped = EXAMPLES / "motors" / f"sized400_stage{k}.toml"
+        assert shipped.read_bytes() == (SIZED / "motors" / f"sized_stage{k}.toml").read_bytes()
+    for ship, sized, rel in (
+        (SHIPPED, GNC_FILE, "motors/"),
+        (SHIPPED_IDEAL, IDEAL_FILE, "../motors/"),
+    ):
+        got = _body(ship, rel).replace('motor_file = "sized400_stage', 'motor_file = "sized_stage')
+        assert got == _body(sized, "motors/"), ship.name
+        m_ship = load_launcher(ship).stack.liftoff_mass_kg
+        assert m_ship == pytest.approx(load_launcher(sized).stack.liftoff_mass_kg, abs=1e-9)

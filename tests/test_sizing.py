@@ -16,7 +16,7 @@ from hylaunch.studies.sizing.model import Linearisation, LossModel, SizingModel
 from hylaunch.units import G0
 
 ROOT = Path(__file__).resolve().parents[1]
-TEMPLATE = ROOT / "examples" / "missions" / "seed_launcher_400km_ideal.toml"
+TEMPLATE = ROOT / "examples" / "missions" / "seed_launcher_400km_scaled_ideal.toml"
 
 HYBRID = """
 [[stage]]

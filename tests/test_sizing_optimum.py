@@ -116,7 +116,7 @@ expansion_ratio = 12
 def _three_hybrid_mission(tmp_path):
     """A 400 km sizing mission of three hybrid stages (900 / 300 / 100 kg, 80 / 100 / 120 s
     starts) on the 400 km launcher template, written in tmp_path and loaded."""
-    tpl = (ROOT / "examples" / "missions" / "seed_launcher_400km_ideal.toml").as_posix()
+    tpl = (ROOT / "examples" / "missions" / "seed_launcher_400km_scaled_ideal.toml").as_posix()
     text = (
         f'kind = "sizing"\nname = "t"\nlauncher_template = "{tpl}"\n[payload]\nmass_kg = 10.0\n'
         "[orbit]\naltitude_km = 400.0\ninclination_deg = 45.0\n[sizing]\nreserve_m_s = 50\n"

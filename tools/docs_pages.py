@@ -439,7 +439,7 @@ def launcher_table1() -> dict[str, str]:
 
 
 def launcher_400km() -> dict[str, str]:
-    s, args = fly(f"{EX}/missions/seed_launcher_400km_ideal.toml")
+    s, args = fly(f"{EX}/missions/seed_launcher_400km_scaled_ideal.toml")
     return {"launcher_400km.md": table(["400 km variant", ""], _launcher_rows(s))
             + command_line(*args)}  # fmt: skip
 

@@ -170,9 +170,9 @@ def lightest(template: str, work: Path, lo: float, hi: float, reserve_m_s: float
 def ship(spec: VariantSpec, text: str, examples: Path, margin_m_s: float, liftoff_kg: float):
     """Write the variant's motor files (``motors/seed400_sNNN_stageK.toml``, NNN the scale
     in hundredths) and its ideal-loop launcher file
-    (``missions/seed_launcher_400km_ideal.toml``) into ``examples`` with a provenance
-    header. The shipped ``seed_launcher_400km.toml`` (a larger member with the actuators'
-    hardware and program) is not written here."""
+    (``missions/seed_launcher_400km_scaled_ideal.toml``) into ``examples`` with a provenance
+    header. The family's actuator file ``missions/seed_launcher_400km_scaled.toml`` (a
+    larger member with the actuators' hardware and program) is not written here."""
     prefix = f"seed400_s{round(100 * spec.scale):03d}"
     motors = write_motor_files(spec, examples / "motors", prefix)
     body = launcher_text(text, [f"../motors/{m}" for m in motors], spec, "x")
@@ -189,8 +189,8 @@ def ship(spec: VariantSpec, text: str, examples: Path, margin_m_s: float, liftof
         "# Compare: the paper's text 1200 kg; SS-520-5 about 2.6 t for 3-4 kg; Lambda-4S 9.4 t",
         "# for 24 kg; Vanguard 10.25 t for 1.5 kg; Electron 12.5 t for 150-300 kg.",
         "# Units are in the key names (SI; angles in degrees).",
-        "# Fly it: hylaunch fly examples/missions/seed_launcher_400km_ideal.toml "
-        "--out out/seed400_ideal",
+        "# Fly it: hylaunch fly examples/missions/seed_launcher_400km_scaled_ideal.toml "
+        "--out out/seed400_scaled_ideal",
         "",
     ]
     lines = body.splitlines()
@@ -204,7 +204,7 @@ def ship(spec: VariantSpec, text: str, examples: Path, margin_m_s: float, liftof
         elif ln.startswith("description ="):
             ln = f'description = "Table-1 split scaled by {spec.scale:.4f}, shorter burns"'
         out.append(ln)
-    path = examples / "missions" / "seed_launcher_400km_ideal.toml"
+    path = examples / "missions" / "seed_launcher_400km_scaled_ideal.toml"
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text("\n".join(head + out) + "\n")
     return path
