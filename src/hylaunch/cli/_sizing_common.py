@@ -6,13 +6,13 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from hylaunch.errors import InputError
-
 
 def check_out(out: Path) -> None:
-    """--out must be a directory or not exist yet."""
-    if out.exists() and not out.is_dir():
-        raise InputError(f"--out {out}: exists and is not a directory")
+    """--out must be a writable folder or creatable as one
+    (:func:`hylaunch.cli.options.output_folder`)."""
+    from hylaunch.cli.options import output_folder
+
+    output_folder(out)
 
 
 def read_start(path: Path) -> list[dict] | None:

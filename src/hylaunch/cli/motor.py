@@ -16,6 +16,8 @@ from hylaunch.cli.options import (
     Plots,
     ambient_option,
     hidden_alias,
+    output_file,
+    output_folder,
     parse_burn_rate_a,
     parse_burn_rate_at,
     parse_isp,
@@ -208,16 +210,16 @@ def simulate(
     from hylaunch.propulsion.history import burn_outcome
 
     motor, p_amb, cfg = load_motor(file)  # validates before anything is written
-    for w in regression_warnings(cfg):
-        typer.echo(f"warning: {w}", err=True)
     key, text = pick(ambient, "--ambient", ambient_pressure, "--ambient-pressure")
     pa = parse_ambient(text, key)
     if pa is not None:
         p_amb = pa
-    if out is not None and out.exists() and not out.is_dir():
-        raise InputError(f"--out {out}: exists and is not a directory")
-    if eng is not None and (eng.is_dir() or not eng.parent.is_dir()):
-        raise InputError(f"--eng {eng}: must be a file in an existing directory")
+    if out is not None:
+        output_folder(out)
+    if eng is not None:
+        output_file(eng, "--eng")
+    for w in regression_warnings(cfg):
+        typer.echo(f"warning: {w}", err=True)
     hist = motor.simulate(
         p_amb,
         rtol=cfg.simulation.rtol,
@@ -457,6 +459,11 @@ def design(
         for k in keys:
             if k not in PAPER_TABLE1:
                 raise InputError(f"--paper = {paper!r}: one of {', '.join(PAPER_TABLE1)}, all")
+        if write is not None:  # checked before the designs, which take seconds
+            if len(keys) > 1:
+                output_folder(write, "--write")
+            else:
+                output_file(write, "--write")
         with status(f"designing and simulating {len(keys)} motor(s) of Table 1", len(keys) > 1):
             for k in keys:
                 d = design_paper_motor(k)

@@ -18,7 +18,9 @@ import typer
 from hylaunch.cli.options import (
     Json,
     OutDir,
+    check_int,
     hidden_alias,
+    output_folder,
     parse_heat_flux,
     parse_load_factor,
     parse_meshes,
@@ -142,9 +144,7 @@ def optimize(
     ] = True,
     max_iter: Annotated[
         int,
-        typer.Option(
-            "--max-iter", metavar="N", min=10, max=20000, help="IPOPT iterations per mesh [-]"
-        ),
+        typer.Option("--max-iter", metavar="N", help="IPOPT iterations per mesh [-], 10 to 20,000"),
     ] = 1500,
     verbose: Annotated[bool, typer.Option("--verbose", help="IPOPT's iteration log")] = False,
     q_alpha_old: Annotated[float | None, hidden_alias("--q-alpha-max-kPa-deg")] = None,
@@ -168,12 +168,12 @@ def optimize(
         raise InputError(f"--objective {objective!r}: need payload or final-mass")
     if hessian not in ("exact", "lbfgs"):
         raise InputError(f"--hessian {hessian!r}: need exact or lbfgs")
+    check_int("--max-iter", max_iter, 10, 20_000)
     meshes = parse_meshes(mesh)
     limits = _limits(
         q_alpha_max, q_max, axial_max, heat_max, q_alpha_old, q_max_old, axial_old, heat_old
     )
-    if out.exists() and not out.is_dir():
-        raise InputError(f"--out {out}: exists and is not a directory")
+    output_folder(out)
     data = read_toml(file)
     kind = file_kind(data, file)
     if kind != "launcher":

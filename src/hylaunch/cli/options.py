@@ -15,6 +15,7 @@ more than a couple of seconds.
 from __future__ import annotations
 
 import math
+import os
 import re
 import sys
 import threading
@@ -265,7 +266,7 @@ def parse_meshes(text: str, key: str = "--mesh") -> tuple[int, ...]:
     except ValueError:
         m = ()
     if not m or any(not 4 <= v <= 200 for v in m):
-        raise InputError(f"{key} {text!r}: need comma-separated interval counts in 4 .. 200")
+        raise InputError(f"{key} = {text!r}: need comma-separated interval counts in 4 .. 200")
     return m
 
 
@@ -312,6 +313,49 @@ typer.core.TyperArgument.display_type_rich = _argument_type_shown
 Json = Annotated[bool, typer.Option("--json", help="print the result as JSON on stdout")]
 Plots = Annotated[bool, typer.Option("--plots/--no-plots", help="write the PNG figures")]
 OutDir = Annotated[Path, typer.Option("--out", metavar="DIR", help="output directory (created)")]
+
+
+def check_int(key: str, value: int | None, lo: int, hi: int | None = None) -> None:
+    """An integer option in [lo, hi] (``hi`` None: no upper bound), checked before any work:
+    one line naming the option, the value and the range (:class:`InputError`)."""
+    if value is None or (value >= lo and (hi is None or value <= hi)):
+        return
+    span = f"in [{lo}, {hi}]" if hi is not None else f">= {lo}"
+    raise InputError(f"{key} = {value}: must be an integer {span}")
+
+
+def output_folder(out: str | Path, key: str = "--out") -> Path:
+    """The output folder of option ``key``, checked before any work: a name is given, and it
+    is (or can be created as) a writable folder. Errors are one line, ``key = 'text': why``."""
+    text = str(out)
+    if not text.strip():
+        raise InputError(f"{key} = '': must name an output folder")
+    path = Path(text)
+    if path.exists() and not path.is_dir():
+        raise InputError(f"{key} = {text!r}: exists and is not a folder")
+    parent = next((p for p in (path, *path.parents) if p.exists()), Path("."))
+    if not parent.is_dir():
+        raise InputError(f"{key} = {text!r}: {parent} is not a folder")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise InputError(f"{key} = {text!r}: {parent} is not writable")
+    return path
+
+
+def output_file(out: str | Path, key: str) -> Path:
+    """The output file of option ``key``, checked before any work: a name that is not a
+    folder, in an existing writable folder (an existing file is replaced). Errors are one
+    line, ``key = 'text': why``."""
+    text = str(out)
+    if not text.strip():
+        raise InputError(f"{key} = '': must name an output file")
+    path = Path(text)
+    if path.is_dir():
+        raise InputError(f"{key} = {text!r}: is a folder; give a file name")
+    if not path.parent.is_dir():
+        raise InputError(f"{key} = {text!r}: the folder {str(path.parent)!r} does not exist")
+    if not os.access(path.parent, os.W_OK | os.X_OK):
+        raise InputError(f"{key} = {text!r}: the folder {str(path.parent)!r} is not writable")
+    return path
 
 
 def _version(value: bool) -> None:

@@ -17,13 +17,15 @@ from typing import Annotated
 
 import typer
 
-from hylaunch.cli.options import Json, hidden_alias
+from hylaunch.cli.options import Json, check_int, hidden_alias, output_file
 from hylaunch.errors import InputError
 
 _OUT = (
     "tuned launcher file to write (default: FILE with '_retuned' before the suffix, next to FILE)"
 )
-_EVALS = "largest number of flights of the search [-]"
+#: range of --evals [-]
+EVALS_RANGE = (1, 10_000)
+_EVALS = "largest number of flights of the search [-], 1 to 10,000"
 _CRITERIA = (
     "coast_min_altitude_km",
     "transfer_perigee_km",
@@ -44,9 +46,7 @@ def retune(
     in_place: Annotated[
         bool, typer.Option("--in-place", help="overwrite FILE with the tuned program")
     ] = False,
-    evals: Annotated[
-        int, typer.Option("--evals", metavar="N", min=1, max=10_000, help=_EVALS)
-    ] = 100,
+    evals: Annotated[int, typer.Option("--evals", metavar="N", help=_EVALS)] = 100,
     theta0: Annotated[
         bool,
         typer.Option(
@@ -67,16 +67,16 @@ def retune(
     from hylaunch.io.config import check_file, read_toml
 
     check_file(file, "FILE")
+    check_int("--evals", evals, *EVALS_RANGE)
     in_place = in_place or write_alias
     if in_place and out is not None:
         raise InputError("give either --out or --in-place, not both")
     target = file if in_place else (out if out is not None else default_out(file))
     if not in_place and target.resolve() == file.resolve():
-        raise InputError(f"--out {target}: is FILE itself; give --in-place to overwrite it")
-    if target.is_dir():
-        raise InputError(f"--out {target}: is a directory; give a file name")
-    if not target.parent.is_dir():
-        raise InputError(f"--out {target}: directory {target.parent} does not exist")
+        raise InputError(
+            f"--out = {str(target)!r}: is FILE itself; give --in-place to overwrite it"
+        )
+    output_file(target, "FILE" if in_place else "--out")
     _check_references(file, target)
     kind = file_kind(read_toml(file), file)
     if kind != "launcher":
@@ -117,9 +117,9 @@ def _check_references(file: Path, target: Path) -> None:
     for key, ref in _REFERENCE.findall(file.read_text(encoding="utf-8")):
         if not Path(ref).is_absolute():
             raise InputError(
-                f"--out {target}: not in the folder of FILE, whose {key} = {ref!r} is relative "
-                f"to it; write the tuned file in {file.parent} (the default) or give absolute "
-                "paths in FILE"
+                f"--out = {str(target)!r}: not in the folder of FILE, whose {key} = {ref!r} "
+                f"is relative to it; write the tuned file in {file.parent} (the default) or "
+                "give absolute paths in FILE"
             )
 
 

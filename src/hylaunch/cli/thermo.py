@@ -14,7 +14,15 @@ from typing import Annotated
 
 import typer
 
-from hylaunch.cli.options import Json, OutDir, ambient_option, hidden_alias, quantity_option, status
+from hylaunch.cli.options import (
+    Json,
+    OutDir,
+    ambient_option,
+    hidden_alias,
+    output_folder,
+    quantity_option,
+    status,
+)
 from hylaunch.errors import InputError, SimulationError
 from hylaunch.thermo.catalog import load_user_catalog
 from hylaunch.thermo.cea_adapter import check_of, resolve_pair, rocket_point
@@ -282,7 +290,7 @@ def sweep(
     eps: Eps = None,
     ambient: Ambient = None,
     frozen: Frozen = False,
-    out: OutDir = Path("thermo-sweep"),
+    out: OutDir = Path("out/thermo-sweep"),
 ) -> None:
     """O/F sweep of a fuel with one or more oxidisers and chamber pressures: CSV and figures.
 
@@ -295,6 +303,7 @@ def sweep(
     ofs = of_values(of_min, of_max, of_step)
     pe_v, eps_v = _exit(pe, eps)
     pamb_v = _ambient(ambient, None, pcs)
+    output_folder(out)
     n_points = len(oxidizers) * len(pcs) * len(ofs)
     with status(f"computing {n_points} operating points with NASA CEA", n_points > 40):
         curves = oxidizer_sweep(
