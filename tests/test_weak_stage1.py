@@ -122,3 +122,53 @@ def test_weak_first_stage_reaches_orbit_regression():
     assert r["outcome_detail"].startswith("on target"), r["outcome_detail"]
     assert abs(r["perigee_km"] - 400.0) < 5.0
     assert abs(r["apogee_km"] - 400.0) < 5.0
+
+
+def test_blended_peg_command_hands_over_the_rate_of_its_blend_invariant(monkeypatch):
+    """Invariant: PEG's direction d0 and the air-relative velocity va held fixed (neither
+    turns), the blended command unit((1 - k) d0 + k va), k = q / q_blend, turns only
+    because q falls (k' (va - d0)); the steering handed over carries that rate (the chord
+    of the turn since the last tick), within 2 % of the command's own rate from the
+    closed form d' = (I - d d^T) p' / |p|, where the weighted rates of d0 and va (both
+    zero) would hand over none."""
+    from hylaunch.gnc import fsw_guidance as fg
+
+    d0, va = _rot_z(math.radians(30.0)), _rot_z(0.0)
+    q_blend, q0, q_dot = 2000.0, 1900.0, -100.0  # [Pa], [Pa], [Pa/s]: q falling as it climbs
+    monkeypatch.setattr(fg, "_peg_dir", lambda sol, t: (d0, None, (0.0, 0.0, 0.0)))
+    monkeypatch.setattr(fg, "air_velocity_I", lambda y, fc: va)
+
+    class _Peg(_Tick):
+        def __init__(self):
+            super().__init__()
+            self.p = GncParams(q_blend_Pa=q_blend, q_alpha_limit_Pa_rad=1e12)
+            self.spec = SimpleNamespace(kind="peg", burning=False, law=None, slow=False,
+                                        cfg=SimpleNamespace(stage=None))  # fmt: skip
+            self.peg_sol, self.omega = object(), 7.292115e-5
+
+        def _nav_state(self, commands, x):
+            return x
+
+        def _air_data(self, t, y, phase):
+            return SimpleNamespace(qbar_Pa=q0 + q_dot * t, airspeed_m_s=500.0)
+
+        def _peg_tick(self, t, y):
+            pass
+
+    def command(t):  # the blended direction and its rate, closed form
+        k = (q0 + q_dot * t) / q_blend
+        p = (1.0 - k) * np.array(d0) + k * np.array(va)
+        dp = (q_dot / q_blend) * (np.array(va) - np.array(d0))
+        n = np.linalg.norm(p)
+        d = p / n
+        return d, np.cross(d, (dp - d * (d @ dp)) / n)
+
+    g = _Peg()
+    x = np.array([6.4e6, 0.0, 0.0, 0.0, 7.0e3, 1.0])
+    for k in range(8):
+        g._guidance(0.1 * k, x, {"phase": "flight"})
+    t = 0.7 + 0.05  # between the last two ticks' hand-overs, one period late
+    _, _, w = g.steering_at(t)
+    _, w_true = command(t - 0.1 - g.p.guidance_delay_s)
+    assert np.linalg.norm(w_true) > 1e-3  # about 0.8 deg/s
+    assert np.linalg.norm(np.array(w) - w_true) < 0.02 * np.linalg.norm(w_true)
