@@ -276,9 +276,20 @@ def budget_table(summary: dict, title: str = "delta-v budget, lift-off to insert
     return table
 
 
+# The vanes by pair (hylaunch.gnc.allocation): vanes 0 and 2 share the pitch command, 1 and 3
+# the yaw command, d = c +- r, so the two of a pair differ only by the roll command and lie on
+# top of each other when the roll demand is small; the second of a pair is drawn dashed.
+_VANES = (
+    (0, "vane 0 (pitch pair)", {"lw": 1.6, "color": "C0"}),
+    (2, "vane 2 (pitch pair)", {"lw": 0.9, "color": "C1", "ls": "--"}),
+    (1, "vane 1 (yaw pair)", {"lw": 1.6, "color": "C2"}),
+    (3, "vane 3 (yaw pair)", {"lw": 0.9, "color": "C3", "ls": "--"}),
+)
+
+
 def plot_gnc(result, out_dir, name: str = "launcher") -> list[Path]:
     """The flight software's figures from its per-tick log (none for the ideal loop):
-    ``gnc_vanes.png`` (the four vane deflections), ``gnc_moment.png`` (pitch and yaw
+    ``gnc_vanes.png`` (the four vane deflections by pair), ``gnc_moment.png`` (pitch and yaw
     control moment demanded and available, saturated ticks marked), ``gnc_attitude.png``
     (attitude error per axis), ``gnc_guidance.png`` (time to go and predicted cutoff
     altitude of each guidance cycle) and ``gnc_rcs.png`` (thruster propellant used)."""
@@ -292,8 +303,9 @@ def plot_gnc(result, out_dir, name: str = "launcher") -> list[Path]:
     shim = _SampleTraj(result.traj, log["t_s"])
     sat = (log["sat_pitch"] + log["sat_yaw"]) > 0.5
     paths = [
-        time_figure(shim, [(log[f"vane{i}_deg"], f"vane {i}", {"lw": 0.8}) for i in range(4)],
-                    "vane deflection [deg]", f"{nm}: jet vanes", out / "gnc_vanes.png"),
+        time_figure(shim, [(log[f"vane{i}_deg"], label, style) for i, label, style in _VANES],
+                    "vane deflection [deg]", f"{nm}: jet vanes (a pair differs by its roll "
+                    "share)", out / "gnc_vanes.png"),
         time_figure(shim, [
             (np.abs(log["moment_demanded_y_N_m"]), "pitch demanded", {"lw": 0.8}),
             (np.abs(log["moment_available_y_N_m"]), "pitch available", {"lw": 0.8}),
