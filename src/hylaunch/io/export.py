@@ -91,15 +91,36 @@ def write_csv(traj, path: str | Path, extra: dict[str, np.ndarray] | None = None
     p = Path(path)
     cols = trajectory_columns(traj, extra)
     names = list(cols)
-    n = len(cols["time_s"])
+    # each column formatted once, as Python floats (``tolist`` gives the same doubles as
+    # ``float`` of each element, so the same ``repr``); the phase column as it is
+    text = [
+        [str(v) for v in cols[c].tolist()]
+        if c == "phase"
+        else list(map(repr, np.asarray(cols[c], dtype=float).tolist()))
+        for c in names
+    ]
     with p.open("w", newline="") as fh:
         fh.write(",".join(names) + "\n")
-        for k in range(n):
-            fh.write(
-                ",".join(cols[c][k] if c == "phase" else repr(float(cols[c][k])) for c in names)
-                + "\n"
-            )
+        if text and text[0]:
+            fh.write("\n".join(map(",".join, zip(*text, strict=True))) + "\n")
     return p
+
+
+def _arrow_array(values: np.ndarray):
+    """A pyarrow array of a float64 or text column, built from its buffers (``pa.array``
+    imports pandas on its first call, some 0.4 s of CPU); other dtypes by ``pa.array``."""
+    import pyarrow as pa
+
+    if values.dtype == np.float64 and values.ndim == 1:
+        data = np.ascontiguousarray(values)
+        return pa.Array.from_buffers(pa.float64(), len(data), [None, pa.py_buffer(data)])
+    if values.dtype.kind == "U" and values.ndim == 1:
+        encoded = [str(v).encode("utf-8") for v in values.tolist()]
+        offsets = np.zeros(len(encoded) + 1, dtype=np.int32)
+        np.cumsum([len(e) for e in encoded], out=offsets[1:])
+        bufs = [None, pa.py_buffer(offsets), pa.py_buffer(b"".join(encoded))]
+        return pa.Array.from_buffers(pa.string(), len(encoded), bufs)
+    return pa.array(values)
 
 
 def write_parquet(
@@ -115,7 +136,7 @@ def write_parquet(
 
     p = Path(path)
     cols = trajectory_columns(traj, extra)
-    table = pa.table(cols)
+    table = pa.Table.from_arrays([_arrow_array(v) for v in cols.values()], names=list(cols))
     meta = {"events": json.dumps(events_list(traj))}
     if metadata:
         meta["hylaunch"] = json.dumps(metadata)

@@ -93,25 +93,37 @@ def eci_to_gcrf(epoch_utc: str) -> FrameRotation:
     t = 0 as the ITRS.
     """
     import erfa
-    from astropy.utils import iers
+
+    from hylaunch._value_cache import cached_floats, library_version
 
     dt = _parse_epoch(epoch_utc)
     u1, u2 = _jd_utc(dt)
-    iers.conf.auto_download = False  # the bundled table only: nothing reaches for the network
-    table = iers.IERS_B.open()
-    dut1, status = table.ut1_utc(u1, u2, return_status=True)
-    from_table = int(status) == 0
-    if from_table:
-        xp, yp = (float(v.to_value("rad")) for v in table.pm_xy(u1, u2))
-        dut1_s = float(dut1.to_value("s"))
-    else:
-        xp = yp = 0.0
-        dut1_s = 0.0
+    version = f"{library_version('astropy')}, {library_version('astropy-iers-data')}"
+    found, dut1_s, xp, yp = cached_floats(
+        "iers_b", version, (u1, u2), 4, lambda: _iers_b_values(u1, u2)
+    )
+    from_table = found == 1.0
     tai1, tai2 = erfa.utctai(u1, u2)
     tt1, tt2 = erfa.taitt(tai1, tai2)
     ut1, ut2 = erfa.utcut1(u1, u2, dut1_s)
     q = erfa.c2t06a(tt1, tt2, ut1, ut2, xp, yp)  # r_ITRS = Q r_GCRS
     return FrameRotation(np.asarray(q).T.copy(), dt.isoformat(), dut1_s, xp, yp, from_table)
+
+
+def _iers_b_values(u1: float, u2: float) -> tuple[float, float, float, float]:
+    """(1 if the epoch is in the table else 0, UT1-UTC [s], x_p [rad], y_p [rad]) at the
+    two-part UTC Julian date ``u1 + u2`` from the IERS Bulletin B table astropy ships
+    (zeros past the table). :func:`eci_to_gcrf` keeps them in the value cache
+    (:mod:`hylaunch._value_cache`, keyed by the astropy and IERS-data versions)."""
+    from astropy.utils import iers
+
+    iers.conf.auto_download = False  # the bundled table only: nothing reaches for the network
+    table = iers.IERS_B.open()
+    dut1, status = table.ut1_utc(u1, u2, return_status=True)
+    if int(status) != 0:
+        return 0.0, 0.0, 0.0, 0.0
+    xp, yp = (float(v.to_value("rad")) for v in table.pm_xy(u1, u2))
+    return 1.0, float(dut1.to_value("s")), xp, yp
 
 
 def propagate(r0_I, v0_I, gravity, t_s) -> tuple[np.ndarray, np.ndarray]:

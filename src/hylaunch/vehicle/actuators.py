@@ -496,11 +496,27 @@ class RcsTank:
 N2H4_DENSITY = 1008.0  # [kg/m^3] at 293 K (specific gravity 1.01, Sutton & Biblarz's table)
 
 
-def _n2_density(p_Pa: float, T_K: float) -> float:
-    """Real-gas nitrogen density [kg/m^3] (CoolProp, Span et al. 2000 equation of state)."""
+def _n2_density_coolprop(p_Pa: float, T_K: float) -> float:
+    """Real-gas nitrogen density [kg/m^3] from CoolProp (Span et al. 2000 equation of state)."""
     from CoolProp.CoolProp import PropsSI
 
     return float(PropsSI("D", "P", p_Pa, "T", T_K, "Nitrogen"))
+
+
+def _n2_density(p_Pa: float, T_K: float) -> float:
+    """Real-gas nitrogen density [kg/m^3] at p [Pa], T [K]: CoolProp's value (Span et al.
+    2000 equation of state), kept in the on-disk value cache (:mod:`hylaunch._value_cache`,
+    keyed by CoolProp's version) so a later process need not import CoolProp."""
+    from hylaunch._value_cache import cached_floats, library_version
+
+    (rho,) = cached_floats(
+        "coolprop",
+        library_version("CoolProp"),
+        ("D", "P", float(p_Pa), "T", float(T_K), "Nitrogen"),
+        1,
+        lambda: (_n2_density_coolprop(p_Pa, T_K),),
+    )
+    return rho
 
 
 def rcs_tank(
