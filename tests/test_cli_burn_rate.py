@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import pytest
 
+from cli_stderr import stderr_lines
 from hylaunch.cli import main
 from hylaunch.cli.options import parse_burn_rate_a, parse_burn_rate_at
 from hylaunch.errors import InputError
@@ -105,7 +106,7 @@ def test_bad_burn_rate_is_exit_2_and_nothing_written(tmp_path, capsys, extra, fr
     out = tmp_path / "m.toml"
     code = main([*BASE, *extra, "--write", str(out)])
     err = capsys.readouterr().err
-    assert code == 2 and len(err.strip().splitlines()) == 1, err
+    assert code == 2 and len(stderr_lines(err)) == 1, err
     for f in fragments:
         assert f in err, (f, err)
     assert not out.exists()

@@ -14,6 +14,7 @@ from pathlib import Path
 import pytest
 import typer.main
 
+from cli_stderr import stderr_lines
 from hylaunch.cli import _register, app, main, options
 from hylaunch.errors import InputError
 from hylaunch.units import (
@@ -146,7 +147,7 @@ def test_hidden_ambient_alias_gives_the_same_motor_run(capsys):
     assert runs[0] == runs[1]
     code = main(["motor", "simulate", f, "--ambient", "1 bar", "--ambient-pressure", "1 bar"])
     err = capsys.readouterr().err
-    assert code == 2 and "not both" in err and len(err.strip().splitlines()) == 1
+    assert code == 2 and "not both" in err and len(stderr_lines(err)) == 1
 
 
 def test_version(capsys):
@@ -274,7 +275,7 @@ def test_design_bad_isp_or_tank_temperature_is_one_line(tmp_path, capsys, extra,
     out = tmp_path / "motor.toml"
     code = main([*_DESIGN, *extra, "--write", str(out)])
     err = capsys.readouterr().err
-    assert code == 2 and len(err.strip().splitlines()) == 1, err
+    assert code == 2 and len(stderr_lines(err)) == 1, err
     assert all(f in err for f in fragments), err
     assert not out.exists()
 
@@ -446,7 +447,7 @@ def test_retune_refuses_before_flying(tmp_path, capsys, extra):
     args = [a.format(src=src, tmp=tmp_path) for a in extra]
     code = main(["retune", str(src), *args])
     err = capsys.readouterr().err
-    assert code == 2 and len(err.strip().splitlines()) == 1, err
+    assert code == 2 and len(stderr_lines(err)) == 1, err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["launcher.toml", "sub"]
     assert not any((tmp_path / "sub").iterdir())
 
@@ -455,4 +456,4 @@ def test_retune_refuses_a_file_of_another_kind(capsys):
     """Robustness: a sounding-rocket file is named as the wrong kind, exit 2."""
     code = main(["retune", str(EXAMPLES / "sounding_rocket.toml")])
     err = capsys.readouterr().err
-    assert code == 2 and "launcher" in err and len(err.strip().splitlines()) == 1
+    assert code == 2 and "launcher" in err and len(stderr_lines(err)) == 1

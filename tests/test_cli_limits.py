@@ -10,6 +10,7 @@ from pathlib import Path
 
 import pytest
 
+from cli_stderr import stderr_lines
 from hylaunch.cli import main
 from hylaunch.cli.optimize import _limits
 from hylaunch.cli.options import parse_heat_flux, parse_load_factor, parse_q_alpha
@@ -95,7 +96,7 @@ def test_optimize_bad_limit_exits_2_before_flying(tmp_path, capsys, args, word):
     assert main(["optimize", str(SEED), "--out", str(out), *args]) == 2
     err = capsys.readouterr().err
     assert word in err and "Traceback" not in err and "flying" not in err
-    assert len(err.strip().splitlines()) == 1
+    assert len(stderr_lines(err)) == 1
     assert not out.exists()
 
 

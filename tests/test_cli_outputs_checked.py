@@ -125,3 +125,13 @@ def test_retune_out_in_a_missing_folder_names_it(capsys, tmp_path):
     assert code == EXIT_INPUT and len(err) == 1, err
     assert err[0].startswith(f"error: --out = {str(target)!r}: ") and "does not exist" in err[0]
     assert not target.parent.exists()
+
+
+def test_stderr_lines_drops_the_compile_notice_only():
+    # Closed form: the notice line is dropped wherever it comes; every other line is kept,
+    # so a two-line message is still two lines.
+    from hylaunch.cli.options import COMPILE_NOTICE
+
+    assert stderr_lines(f"{COMPILE_NOTICE}\nerror: x: why\n") == ["error: x: why"]
+    assert stderr_lines(f"error: a\n{COMPILE_NOTICE}\nnote: b\n") == ["error: a", "note: b"]
+    assert stderr_lines(f"warning: {COMPILE_NOTICE}\n") == [f"warning: {COMPILE_NOTICE}"]

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pytest
 
+from cli_stderr import stderr_lines
 from hylaunch.cli import main
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "sounding_rocket.toml"
@@ -40,7 +41,7 @@ def test_bad_out_is_refused_and_nothing_changes(flown, capsys, name, words):
     before = _snapshot(flown)
     target = flown / name
     assert main(["report", str(flown), "--out", str(target)]) == 2
-    err = [ln for ln in capsys.readouterr().err.splitlines() if not ln.startswith("compiling")]
+    err = stderr_lines(capsys.readouterr().err)
     assert len(err) == 1 and err[0].startswith("error: --out = ") and words in err[0], err
     assert _snapshot(flown) == before
 

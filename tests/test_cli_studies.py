@@ -10,6 +10,7 @@ from pathlib import Path
 
 import pytest
 
+from cli_stderr import stderr_lines
 from hylaunch.cli import main
 from hylaunch.cli.studies import parse_fractions, parse_payloads
 from hylaunch.errors import InputError
@@ -77,7 +78,7 @@ def test_bad_input_is_one_line_exit_2_and_nothing_written(tmp_path, capsys, argv
     out = tmp_path / "out"
     code, stdout, err = _run(capsys, *argv, "--out", str(out))
     assert code == 2, err
-    assert len(err.strip().splitlines()) == 1 and "Traceback" not in err, err
+    assert len(stderr_lines(err)) == 1 and "Traceback" not in err, err
     for f in fragments:
         assert f in err, (f, err)
     assert not out.exists() and stdout == ""

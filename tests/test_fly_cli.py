@@ -8,6 +8,7 @@ from pathlib import Path
 import pyarrow.parquet as pq
 import pytest
 
+from cli_stderr import stderr_lines
 from hylaunch.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -54,7 +55,7 @@ def test_bad_file_exit_2_nothing_written(tmp_path, capsys):
     assert main(["fly", str(bad), "--out", str(out)]) == 2
     err = capsys.readouterr().err.strip()
     assert "mass.dry_mass_kg = -14.0 kg: must be > 0" in err
-    assert len(err.splitlines()) == 1
+    assert len(stderr_lines(err)) == 1
     assert not out.exists()
     unknown = tmp_path / "what.toml"
     unknown.write_text('kind = "balloon"\n')

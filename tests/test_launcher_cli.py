@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from cli_stderr import stderr_lines
 from hylaunch.cli import main
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
@@ -67,7 +68,7 @@ def test_bad_launcher_file_exits_2(tmp_path, capsys):
     (tmp_path / "motors").symlink_to(EXAMPLES / "motors")
     assert main(["fly", str(bad), "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err
-    assert "inclination_deg" in err and len(err.strip().splitlines()) == 1
+    assert "inclination_deg" in err and len(stderr_lines(err)) == 1
 
 
 def test_impact_in_stage1_is_not_an_achieved_mission(tmp_path, capsys):
@@ -110,7 +111,7 @@ def test_copied_file_with_relative_motor_path_names_the_key(tmp_path, capsys):
     out = tmp_path / "o"
     assert main(["fly", str(bad), "--out", str(out)]) == 2
     err = capsys.readouterr().err.strip()
-    assert len(err.splitlines()) == 1
+    assert len(stderr_lines(err)) == 1
     assert "stage[0].motor_file = 'motors/stage1_solid.toml': no such file" in err
     assert str(tmp_path / "motors" / "stage1_solid.toml") in err
     assert not out.exists()

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 
+from cli_stderr import stderr_lines
 from hylaunch.cli import main
 from hylaunch.io.config import load_toml
 from hylaunch.propulsion.config import MotorFile
@@ -108,7 +109,7 @@ def test_bad_values_exit_2_with_key_and_write_nothing(tmp_path, capsys, old, new
     assert main(["motor", "simulate", str(p), "--out", str(out)]) == 2
     err = capsys.readouterr().err.strip()
     assert key in err
-    assert len(err.splitlines()) == 1
+    assert len(stderr_lines(err)) == 1
     assert not out.exists()
 
 
@@ -328,8 +329,8 @@ def test_bad_design_options_exit_2_with_option_and_range(tmp_path, capsys, args,
     argv = [x for kv in base.items() for x in kv] + ["--write", str(f)]
     code, _, err = _design(capsys, *argv)
     assert code == 2, err
-    line = err.strip()
-    assert len(line.splitlines()) == 1 and option in line and shown in line, line
+    lines = stderr_lines(err)
+    assert len(lines) == 1 and option in lines[0] and shown in lines[0], err
     assert "Traceback" not in err
     assert not f.exists()
 
@@ -356,7 +357,7 @@ def test_all_zero_pump_schedule_is_a_config_error(tmp_path, capsys):
     p.write_text("\n".join(lines) + "\n")
     assert main(["motor", "simulate", str(p), "--json"]) == 2
     err = capsys.readouterr().err.strip()
-    assert "feed.mass_flow_kg_s" in err and "> 0" in err and len(err.splitlines()) == 1
+    assert "feed.mass_flow_kg_s" in err and "> 0" in err and len(stderr_lines(err)) == 1
 
 
 @pytest.mark.parametrize("feed", ["pump", "pressure", "blowdown"])
@@ -389,7 +390,7 @@ def test_blowdown_with_lox_is_an_error_naming_feed_and_oxidizer(tmp_path, capsys
     f = tmp_path / "m.toml"
     code, _, err = _design(capsys, *args, "--feed", "blowdown", "--write", str(f))
     assert code == 2
-    assert "--feed" in err and "--oxidizer" in err and len(err.strip().splitlines()) == 1
+    assert "--feed" in err and "--oxidizer" in err and len(stderr_lines(err)) == 1
     assert not f.exists()
 
 
@@ -437,7 +438,7 @@ def test_solid_burn_rate_outside_its_range_names_the_option(capsys, a):
         capsys, "--propellant", "ap-htpb-al", "--thrust", "5 kN", "--burn-time", "8",
         "--pc", "5 MPa", "--eps", "8", "--ambient", "sea-level", "--burn-rate-a", a,
     )  # fmt: skip
-    assert code == 2 and "--burn-rate-a" in err and len(err.strip().splitlines()) == 1
+    assert code == 2 and "--burn-rate-a" in err and len(stderr_lines(err)) == 1
 
 
 def test_design_help_shows_each_unit(capsys):

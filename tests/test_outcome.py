@@ -8,6 +8,7 @@ from types import SimpleNamespace
 
 import pytest
 
+from cli_stderr import stderr_lines
 from hylaunch.analysis.outcome import (
     ACHIEVED,
     BOUND_CLASSES,
@@ -148,8 +149,7 @@ def test_tolerance_key_out_of_range_names_it(tmp_path, capsys):
     bad.write_text(_with_mission_keys(ideal_table1_text(), "apogee_tolerance_km = 0.0"))
     out = tmp_path / "o"
     assert main(["fly", str(bad), "--out", str(out)]) == 2
-    # the kernels' first-run compile notice may come before the error line
-    err = [ln for ln in capsys.readouterr().err.splitlines() if not ln.startswith("compiling")]
+    err = stderr_lines(capsys.readouterr().err)
     assert len(err) == 1 and "mission.apogee_tolerance_km = 0.0 km: must be in (0" in err[0]
     assert not out.exists()
 

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import pytest
 
+from cli_stderr import stderr_lines
 from hylaunch.cli import main
 from hylaunch.errors import InputError
 from hylaunch.io.manifest import MANIFEST, check_outputs
@@ -62,7 +63,7 @@ def test_sigkill_while_writing_is_refused_then_a_rerun_completes(tmp_path):
     run = subprocess.run([sys.executable, "-m", "hylaunch", "report", str(out)],
                          capture_output=True, text=True, timeout=120)  # fmt: skip
     assert run.returncode == 2 and "incomplete outputs" in run.stderr
-    assert len(run.stderr.strip().splitlines()) == 1
+    assert len(stderr_lines(run.stderr)) == 1
     rerun = subprocess.run([*cmd, "--no-plots"], capture_output=True, timeout=300)
     assert rerun.returncode == 0
     assert json.loads((out / MANIFEST).read_text())["status"] == "ok"
@@ -90,5 +91,5 @@ def test_out_checked_before_any_work(tmp_path, capsys, given, message):
     finally:
         os.chdir(cwd)
     err = capsys.readouterr().err.strip()
-    assert code == 2 and message in err and "--out" in err and len(err.splitlines()) == 1
+    assert code == 2 and message in err and "--out" in err and len(stderr_lines(err)) == 1
     assert sorted(p.name for p in tmp_path.iterdir()) == before

@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from cli_stderr import stderr_lines
 from hylaunch.thermo import TableGrid, build_table
 from hylaunch.thermo import cache as cache_mod
 from hylaunch.thermo import tables as tables_mod
@@ -62,7 +63,7 @@ def _expect_rebuild(capsys, counted, fresh, why: str):
     assert len(counted) == n + 1, "a damaged file must be rebuilt, not used"
     assert again.from_cache is False
     np.testing.assert_array_equal(again.values, fresh.values)
-    err = capsys.readouterr().err.strip().splitlines()
+    err = stderr_lines(capsys.readouterr().err)
     assert len(err) == 1 and err[0].startswith("notice: thermo cache file")
     assert why in err[0] and "rebuilding" in err[0]
     # the rebuilt file verifies: the next build reads it
@@ -155,7 +156,7 @@ def test_unusable_cache_directory_falls_back_to_memory(tmp_path, monkeypatch, co
     monkeypatch.setattr(cache_mod, "_MEMORY", {})
     first = _build()
     assert first.cache_path is None and len(counted) == 1
-    err = capsys.readouterr().err.strip().splitlines()
+    err = stderr_lines(capsys.readouterr().err)
     assert len(err) == 1 and "cannot be used" in err[0] and "in memory" in err[0]
     second = _build()  # from memory: no second CEA build, no second notice
     assert second.from_cache is True and len(counted) == 1

@@ -11,6 +11,7 @@ from pathlib import Path
 
 import pytest
 
+from cli_stderr import stderr_lines
 from hylaunch.cli import EXIT_INPUT, EXIT_RUN_FAILED, main
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
@@ -35,7 +36,7 @@ def test_unknown_key_exit_2_names_it_and_writes_nothing(ws, tmp_path, capsys):
     out = tmp_path / "out"
     code, err = _run(capsys, "fly", f, "--out", out)
     assert code == EXIT_INPUT
-    lines = err.strip().splitlines()
+    lines = stderr_lines(err)
     assert lines == [f"error: {f}: launch.rail_lenght_m: unknown key; did you mean rail_length_m?"]
     assert not out.exists()
 
@@ -47,7 +48,7 @@ def test_nan_in_a_motor_file_flown_by_a_launcher(ws, tmp_path, capsys):
     code, err = _run(capsys, "fly", ws / "seed_launcher.toml", "--out", out)
     assert code == EXIT_INPUT
     assert "nozzle.expansion_ratio = nan" in err and "finite" in err
-    assert len(err.strip().splitlines()) == 1 and not out.exists()
+    assert len(stderr_lines(err)) == 1 and not out.exists()
 
 
 def test_failed_run_exit_3_writes_the_partial_trajectory(ws, tmp_path, capsys):
@@ -89,4 +90,4 @@ def test_out_path_that_is_a_file_is_one_line_exit_2(ws, tmp_path, capsys):
     motor = ws / "motors" / "star_solid.toml"
     code, err = _run(capsys, "motor", "simulate", motor, "--out", blocker)
     assert code == EXIT_INPUT
-    assert len(err.strip().splitlines()) == 1 and str(blocker) in err
+    assert len(stderr_lines(err)) == 1 and str(blocker) in err
