@@ -4,9 +4,11 @@ piece of control hardware once (fast); it reaches the target orbit (slow)."""
 
 from __future__ import annotations
 
+import math
 import tomllib
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 SIZED = Path(__file__).resolve().parents[1] / "examples" / "sized" / "400km"
@@ -78,10 +80,12 @@ def test_sized_design_reaches_orbit_with_gnc_in_the_loop():
     """Closed loop end to end (regression on the 6-DOF flight): the sized design flown by
     the flight software on its jet vanes and hydrazine RCS (no ideal torque) reaches the
     400 km, 45 deg target, perigee and apogee within 5 km and the inclination within
-    0.05 deg, with propellant left in stage 3. No actuator is asked for more than it has
-    beyond transients: saturated under 1 s in all (0.48 s flown: the stage-1 kick onset and
-    the hot-staging ignitions of stages 2 and 3, against 1.36 s for the shipped 400 km example), the
-    vanes within their 20 deg limit, the RCS not emptied."""
+    0.05 deg. The delta-v left covers the worst case of the robustness table, stage-3 dry
+    mass +10 %, whose cost is the rocket equation's on the stages' loaded and burnt-out masses
+    (Tsiolkovsky; Sutton & Biblarz eq. 4-7; flown, the table's case keeps the difference).
+    No actuator is asked for more than it has beyond transients: saturated under 2 s in all
+    (the stage-1 kick onset, the hot-staging ignitions, the RCS alone in the 5 s coast after
+    the stage-2 burnout), the vanes within their 20 deg limit, the RCS not emptied."""
     from hylaunch.cases.launcher import fly_launcher, load_launcher
     from hylaunch.report.summary import insertion_summary
 
@@ -95,7 +99,23 @@ def test_sized_design_reaches_orbit_with_gnc_in_the_loop():
     assert abs(s["insertion_error_perigee_km"]) < 5.0
     assert abs(s["insertion_error_apogee_km"]) < 5.0
     assert abs(s["insertion_error_inclination_deg"]) < 0.05
-    assert s["actuator_saturation_s"] < 1.0
+    assert s["actuator_saturation_s"] < 2.0
+    stack = fl.case.stack
+    last = {c.stage: c for c in stack.configurations}  # stage 3 after the fairing jettison
+    lay = stack.stages[-1]
+    extra = 0.1 * (sum(p.mass_kg for p in stack.parts_by_group[lay.name]) + lay.motor.final_mass_kg)
+
+    def dv(d3):
+        total = 0.0
+        for c in last.values():
+            t, f, m = (
+                np.asarray(a) for a in (c.motor.time_s, c.motor.thrust_vac_N, c.motor.mdot_kg_s)
+            )
+            c_eff = np.trapezoid(f, t) / np.trapezoid(m, t)
+            total += c_eff * math.log((c.initial_mass_kg + d3) / (c.final_mass_kg + d3))
+        return total
+
+    assert s["margin_dv_m_s"] > dv(0.0) - dv(extra)
     assert s["max_vane_deflection_deg"] <= 20.0 + 1e-9
     assert s["rcs_depleted_at_s"] is None
     assert s["rcs_propellant_kg"] < fl.case.plan.gnc.rcs_propellant_kg
