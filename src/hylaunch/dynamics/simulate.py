@@ -346,9 +346,25 @@ def simulate(
             elif ticks is not None:
                 ls = LoopState(t, x, f0, h, err_prev, rejected, n_steps, next_out, ts[-1],
                                g_prev, armed, time_ok, phase_ok, arm_times)  # fmt: skip
-                if ticks.advance(ls, next_tick, state, ts, xs, cmds):
+                tail = ticks.advance(ls, next_tick, state, ts, xs, cmds)
+                if tail is not None:
                     t, x, f0, h, err_prev = ls.t, ls.x, ls.f0, ls.h, ls.err_prev
                     rejected, n_steps, g_prev = ls.rejected, ls.n_steps, ls.g_prev
+                if tail:  # its last step ends at a guidance tick: the ticks, as below
+                    h_try, err_t = tail
+                    tol_t = 1e-12 * max(1.0, abs(t))
+                    for k, (c, dt) in enumerate(rates):
+                        if t >= next_tick[k] - tol_t:
+                            state["cmd"] = {**state["cmd"], **c.update(t, x, state["cmd"])}
+                            next_tick[k] += dt
+                    cmds[-1] = state["cmd"]
+                    f0 = fun(t, x)
+                    _check_finite(f0, "non-finite derivative after a component update", t, fail)
+                    h_new = new_step_size(h_try, err_t, err_prev, rejected)
+                    err_prev = max(err_t, 1e-4)
+                    rejected = False
+                    h = max(h_new, h) if h_try < h else h_new
+                    continue
             if step is None:  # the Python loop's step (also after the compiled loop's PYTHON)
                 while arm_times and arm_times[0] <= t + 1e-12 * max(1.0, abs(t)):
                     arm_times.pop(0)

@@ -11,7 +11,8 @@ operation, and the tick is ``FlightSoftware._autopilot`` with ``_core_compiled``
 autopilot rate, no command shaping after an ignition and no throttle. An iteration is
 committed (the state written back, its output sample and tick row kept) only when it
 completes; the kernel returns, with the state as it was at the top of an iteration, when
-the next step would end at a guidance tick, the end time or an arm time (``DONE``), or when
+the next step would end at the end time or an arm time (``DONE``), after a step ending at a
+guidance tick (``TAIL``: the step is taken and kept, Python ticks the components), or when
 anything in the iteration is outside this compiled form (``PYTHON``: an irregular plant
 stage, a step budget or step-size check that would fail, an event changing sign, a tick the
 gain schedule has no compiled answer for): Python then takes that iteration on its own
@@ -35,12 +36,13 @@ from hylaunch.gnc import _fsw_kernels as fk
 from hylaunch.gnc._guidance_kernels import _max2, _min2
 from hylaunch.vehicle import _launcher_kernels as lk
 
-DONE, PYTHON = 0, 2
+DONE, PYTHON, TAIL = 0, 2, 3
 
 # loop floats (fs)
 (F_T, F_H, F_ERR_PREV, F_T_END, F_MAX_STEP, F_ATOL, F_RTOL, F_T0, F_GRACE, F_RATE,
- F_FLOOR, F_NEXT_NAV, F_NEXT_G, F_NEXT_AP, F_DT_NAV, F_DT_AP, F_ARM) = range(17)  # fmt: skip
-N_F = 17
+ F_FLOOR, F_NEXT_NAV, F_NEXT_G, F_NEXT_AP, F_DT_NAV, F_DT_AP, F_ARM, F_H_TRY,
+ F_ERR) = range(19)  # fmt: skip
+N_F = 19
 # loop integers (iv)
 I_STEPS, I_REJECTED, I_BUDGET, I_NOUT, I_NTICK = range(5)
 N_I = 5
@@ -263,7 +265,8 @@ def run_ticks(x, f0, fs, iv, sv, qc, st_a, st_b, kk, cs, rec, mas, grid, rows, c
     """Fly from the loop state (fs, iv, x, f0, g_prev) and the flight software's state
     (sv) until Python must take over (module docstring); every argument that changes is
     advanced in place, iteration by iteration. Output samples go to tbuf / xbuf, tick rows
-    to rows_out. Returns the code (``DONE`` or ``PYTHON``)."""
+    to rows_out. Returns the code (``DONE``, ``PYTHON`` or ``TAIL``: then the step's size
+    and error are in fs[F_H_TRY], fs[F_ERR])."""
     n = x.shape[0]
     n_ev = ev_kind.shape[0]
     cap, cap_r = tbuf.shape[0], rows_out.shape[0]
@@ -282,7 +285,7 @@ def run_ticks(x, f0, fs, iv, sv, qc, st_a, st_b, kk, cs, rec, mas, grid, rows, c
         t_stop = _min2(_min2(_min2(t_end, fs[F_NEXT_NAV]), fs[F_NEXT_G]), fs[F_NEXT_AP])
         t_stop = _min2(t_stop, fs[F_ARM])
         margin = 1e-9 * max(1.0, abs(t_stop))
-        if (t_stop != fs[F_NEXT_AP] or fs[F_NEXT_G] - t_stop <= margin
+        if ((t_stop != fs[F_NEXT_AP] and t_stop != fs[F_NEXT_G])
                 or fs[F_ARM] - t_stop <= margin or t_end - t_stop <= margin):  # fmt: skip
             return DONE
         h_try = _min2(_min2(h, fs[F_MAX_STEP]), t_stop - t)
@@ -319,7 +322,23 @@ def run_ticks(x, f0, fs, iv, sv, qc, st_a, st_b, kk, cs, rec, mas, grid, rows, c
         tol_t = 1e-12 * max(1.0, abs(t1))
         due_nav = t1 >= fs[F_NEXT_NAV] - tol_t
         due_ap = t1 >= fs[F_NEXT_AP] - tol_t
-        if t1 >= fs[F_NEXT_G] - tol_t or due_nav != due_ap:
+        if t1 >= fs[F_NEXT_G] - tol_t:
+            # the guidance ticks at the step's end: the step is committed, the components'
+            # ticks, f0 and the step-size update are Python's (h, the rejected flag and
+            # err_prev stay those of the top of the iteration)
+            tbuf[nout] = t1
+            for j in range(n):
+                xbuf[nout, j] = y1[j]
+                x[j] = xn[j]
+                f0[j] = fn[j]
+            iv[I_NOUT] = nout + 1
+            iv[I_STEPS] = n1
+            for i in range(n_ev):
+                g_prev[i] = g_new[i]
+            fs[F_T] = t1
+            fs[F_H_TRY], fs[F_ERR] = h_try, err
+            return TAIL
+        if due_nav != due_ap:
             return PYTHON
         ticked = False
         tau_n, dl_n = tau, dl

@@ -130,28 +130,30 @@ class TickLoop:
         return TickLoop(fsw, components, fast, events, event_values, env, options, budget,
                         rate, grace, floor_rel)  # fmt: skip
 
-    def advance(self, ls, next_tick: list, state: dict, ts: list, xs: list, cmds: list) -> bool:
+    def advance(self, ls, next_tick: list, state: dict, ts: list, xs: list, cmds: list):
         """Fly the compiled stretch from the loop state ``ls`` (a
         :class:`~hylaunch.dynamics.fastloop.LoopState`, updated) with ``next_tick`` (the
         components' next tick times, updated), appending the output samples to ts / xs /
-        cmds and setting ``state["cmd"]``; False when nothing was flown (the Python loop
-        takes the next iteration)."""
+        cmds and setting ``state["cmd"]``. Returns None when nothing was flown (the Python
+        loop takes the next iteration), () when the stretch stops at the top of an
+        iteration, (h_try, error) of its last step when that step ends at a guidance tick
+        and the components' ticks and the step-size update are left to the caller."""
         t = ls.t
         n_nav, n_g, n_ap = next_tick
         arm = ls.arm_times[0] if ls.arm_times else math.inf
         t_stop = min(self._t_end, n_nav, n_g, n_ap, arm)
         margin = 1e-9 * max(1.0, abs(t_stop))
-        if (t_stop != n_ap or n_g - t_stop <= margin or arm - t_stop <= margin
+        if ((t_stop != n_ap and t_stop != n_g) or arm - t_stop <= margin
                 or self._t_end - t_stop <= margin or self._off == n_g):  # fmt: skip
-            return False
+            return None
         ph = phase_constants(self.fsw, t, self._fast._hardware)
         if ph is None:
-            return False
+            return None
         (kk, arrays, ds), qc, has_v, delay, T = ph
         cur = state["cmd"]
         ca = self._fast.commands(cur)
         if ca is None:
-            return False
+            return None
         f = self.fsw
         cv = np.array(ca[0], dtype=float)
         fs = self._fs0.copy()
@@ -166,7 +168,7 @@ class TickLoop:
         g_prev = np.array(ls.g_prev, dtype=float)
         fa = self._fast._args
         cs, rec, mas, grid, rows, cdc_s = arrays
-        tk.run_ticks(
+        code = tk.run_ticks(
             x, f0, fs, iv, sv, qc, _steering_array(f.steer), _steering_array(f.steer_prev),
             kk, cs, rec, mas, grid, rows, cdc_s, ds, self._kind, self._p, self._dir, armed,
             g_prev, cv, np.ascontiguousarray(ca[1], dtype=float),
@@ -175,7 +177,7 @@ class TickLoop:
         )  # fmt: skip
         n, m = int(iv[tk.I_NOUT]), int(iv[tk.I_NTICK])
         if n == 0:
-            return False
+            return None
         tb = self._tbuf[:n].tolist()
         gp = g_prev.tolist()
         env = self.env
@@ -185,7 +187,7 @@ class TickLoop:
                 g1 = ev.function(tb[j], self._xbuf[j], env)
                 if ls.armed[i] and g0 != 0.0 and not g0 * g1 > 0.0 and crossed(ev, g0, g1):
                     self._off = n_g  # discarded: Python flies this guidance period
-                    return False
+                    return None
                 g0 = g1
             gp[i] = g0
         ls.t, ls.x, ls.f0 = float(fs[tk.F_T]), x, f0
@@ -213,7 +215,9 @@ class TickLoop:
                 ri += 1
             cmds.append(cur)
         state["cmd"] = cur
-        return True
+        if code == tk.TAIL:
+            return float(fs[tk.F_H_TRY]), float(fs[tk.F_ERR])
+        return ()
 
 
 def phase_constants(fsw, t: float, hardware: bool):
