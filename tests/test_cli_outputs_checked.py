@@ -98,6 +98,19 @@ def test_motor_design_checks_write_before_designing(
     assert blocker.read_text() == "keep me\n" and not (tmp_path / "missing").exists()
 
 
+def test_motor_design_of_a_custom_motor_checks_write_first(capsys, tmp_path, monkeypatch):
+    def no_design(*a, **k):
+        raise AssertionError("the motor was designed before --write was checked")
+
+    monkeypatch.setattr("hylaunch.propulsion.design.design_hybrid", no_design)
+    target = tmp_path / "missing" / "m.toml"
+    argv = ["motor", "design", "--fuel", "paraffin", "--oxidizer", "n2o", "--thrust", "2 kN",
+            "--burn-time", "10 s", "--eps", "8", "--write", target]  # fmt: skip
+    code, stdout, err = _run(capsys, *argv)
+    assert code == EXIT_INPUT and stdout == "" and len(err) == 1, err
+    assert err[0].startswith(f"error: --write = {str(target)!r}: ") and "does not exist" in err[0]
+
+
 @pytest.mark.parametrize(
     ("argv", "line"),
     [

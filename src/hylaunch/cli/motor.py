@@ -434,6 +434,11 @@ def design(
     )
     from hylaunch.propulsion.solid_design import design_solid
 
+    if write is not None:  # checked before the designs, which take seconds
+        if paper == "all":
+            output_folder(write, "--write")
+        else:
+            output_file(write, "--write")
     results = []
     if paper is not None:
         given = [
@@ -459,11 +464,6 @@ def design(
         for k in keys:
             if k not in PAPER_TABLE1:
                 raise InputError(f"--paper = {paper!r}: one of {', '.join(PAPER_TABLE1)}, all")
-        if write is not None:  # checked before the designs, which take seconds
-            if len(keys) > 1:
-                output_folder(write, "--write")
-            else:
-                output_file(write, "--write")
         with status(f"designing and simulating {len(keys)} motor(s) of Table 1", len(keys) > 1):
             for k in keys:
                 d = design_paper_motor(k)
