@@ -62,15 +62,30 @@ def test_thermo_sweep_checks_out_before_the_cea_sweep(capsys, blocker, monkeypat
     assert code == EXIT_INPUT and len(err) == 1 and "--out = " in err[0], err
 
 
-def test_thermo_sweep_default_folder_is_under_out():
-    # Consistency: every command's default output folder lies under out/.
+def _commands(group, prefix=()):
+    for name, cmd in getattr(group, "commands", {}).items():
+        yield (*prefix, name), cmd
+        yield from _commands(cmd, (*prefix, name))
+
+
+def test_default_output_folders_are_under_out():
+    # Consistency: every command whose --out folder has a default puts it under out/, and
+    # thermo sweep is one of them (it used to default to ./thermo-sweep).
     from typer.main import get_command
 
-    from hylaunch.cli import app
+    from hylaunch.cli import _register, app
 
-    sweep = get_command(app).commands["thermo"].commands["sweep"]
-    default = next(p.default for p in sweep.params if p.name == "out")
-    assert Path(default) == Path("out/thermo-sweep")
+    _register()
+    defaults = {
+        " ".join(name): Path(p.default)
+        for name, cmd in _commands(get_command(app))
+        for p in getattr(cmd, "params", [])
+        if p.name == "out" and p.metavar == "DIR" and p.default is not None
+    }
+    assert defaults["thermo sweep"] == Path("out/thermo-sweep")
+    assert {"optimize", "size", "trade", "microgravity", "sensitivity"} <= set(defaults)
+    wrong = {k: str(v) for k, v in defaults.items() if v.parts[0] != "out"}
+    assert not wrong, wrong
 
 
 @pytest.mark.parametrize(
