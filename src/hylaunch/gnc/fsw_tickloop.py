@@ -210,8 +210,9 @@ class TickLoop:
                     (xv[6], xv[7], xv[8], xv[9]),
                     (xv[10], xv[11], xv[12]),
                 )
-                cur = {**cur, "nav": nav}
-                cur = {**cur, **replay(f, v, has_v, delay, T)}
+                cmd, flow = replay(f, v, has_v, delay, T)
+                # the navigation's output, then the autopilot's (simulate()'s merges)
+                cur = {**cur, "nav": nav, "act": cmd, "mass_flow_kg_s": flow}
                 ri += 1
             cmds.append(cur)
         state["cmd"] = cur
@@ -284,27 +285,20 @@ def _phase_constants(f, hardware: bool):
 def fsw_state(fsw) -> np.ndarray:
     """The flight software's tick state as the kernel's ``S_*`` layout."""
     f = fsw
-    sv = np.zeros(tk.N_S)
-    sv[tk.S_INT : tk.S_INT + 3] = f.integral
-    sv[tk.S_SAT : tk.S_SAT + 3] = getattr(f, "_sat", (False, False, False))
     last = getattr(f, "_d_used", None)
-    if last is not None:
-        sv[tk.S_HASLAST] = 1.0
-        sv[tk.S_LAST : tk.S_LAST + 3] = last
-    sv[tk.S_SERVO : tk.S_SERVO + 8] = [v for s in f.servo for v in s]
-    sv[tk.S_DCMD : tk.S_DCMD + 4] = f.delta_cmd
-    sv[tk.S_CARRY : tk.S_CARRY + 3] = f.rcs_carry
-    sv[tk.S_RCS : tk.S_RCS + 3] = f.rcs_cmd
-    sv[tk.S_ULL] = f.ullage_cmd
-    sv[tk.S_USED], sv[tk.S_TRCS], sv[tk.S_FLOW] = f.rcs_used_kg, f.t_rcs, f.rcs_flow_kg_s
-    sv[tk.S_THR] = f.throttle
-    return sv
+    sv = f.servo
+    return np.array((
+        *f.integral, *getattr(f, "_sat", (False, False, False)),
+        0.0 if last is None else 1.0, *(last if last is not None else (0.0, 0.0, 0.0)),
+        *sv[0], *sv[1], *sv[2], *sv[3], *f.delta_cmd, *f.rcs_carry, *f.rcs_cmd, f.ullage_cmd,
+        f.rcs_used_kg, f.t_rcs, f.rcs_flow_kg_s, f.throttle,
+    ), dtype=float)  # fmt: skip
 
 
-def replay(fsw, v: list, has_v: bool, delay: float, T: float) -> dict:
+def replay(fsw, v: list, has_v: bool, delay: float, T: float):
     """Set the flight software's state, held command and log row after the tick of row
-    ``v`` (layout ``R_*``) as ``FlightSoftware._autopilot`` sets them; returns the
-    autopilot's output (held command and thruster flow)."""
+    ``v`` (layout ``R_*``) as ``FlightSoftware._autopilot`` sets them; returns its output
+    (the held ActuatorCommand, the thrusters' mass flow [kg/s])."""
     f = fsw
     sp, p = f.spec, f.p
     t = v[tk.R_T]
@@ -361,7 +355,7 @@ def replay(fsw, v: list, has_v: bool, delay: float, T: float) -> dict:
         ull, v[tk.R_QBAR], math.degrees(math.hypot(v[tk.R_ALPHA], v[tk.R_BETA])),
         float(empty),
     ))  # fmt: skip
-    return {"act": cmd, "mass_flow_kg_s": flow}
+    return cmd, flow
 
 
 def compiled_tick(fsw, t: float, y: np.ndarray) -> dict | None:
@@ -383,7 +377,8 @@ def compiled_tick(fsw, t: float, y: np.ndarray) -> dict | None:
                  *ea, np.zeros(lk.N_CV), row)  # fmt: skip
     if st != 0:
         return None
-    return replay(fsw, row.tolist(), has_v, delay, T)
+    cmd, flow = replay(fsw, row.tolist(), has_v, delay, T)
+    return {"act": cmd, "mass_flow_kg_s": flow}
 
 
 __all__ = ["TickLoop", "compiled_tick", "fsw_state", "phase_constants", "replay"]
