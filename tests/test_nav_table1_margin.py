@@ -1,23 +1,22 @@
-"""Why the Table-1 launcher impacted in its stage-2 burn on an HG1700 navigation inside its
-3-sigma, and what flies it.
+"""The Table-1 launcher's margin on its open-loop stage-1 program, and what the stage-1 path
+tracking buys on a navigated flight now that PEG steers the upper stages from ignition.
 
-The cause is the vehicle's open-loop stage-1 program, not the navigation. With the
-program open loop (``[gnc] path_time_constant_s = 0``), the file's pitch kick (0.30 deg)
-sits at the upper edge of the kicks its ascent survives on the true state (orbit from 0.10
-to 0.32 deg; impact in the coast at 0.33 deg, in the stage-2 burn at 0.34 and 0.38 deg),
-while the HG1700's pad-levelling tilt is 1 mrad (0.057 deg, 1-sigma per axis: its 1 mg
-accelerometer bias over g). At a lift-off thrust-to-weight of 1.05 a thrust tilt turns the
-velocity by several times itself before the kick, and the gravity turn amplifies it: the
-flight-path angle at 100 s was 43.9 deg on the HG1700 + magnetometer + radio altimeter
-navigation of seed 1 against 48.0 deg on the true state, 63.3 deg on the true state with a
-0.20 deg kick. On the flatter path stage 2 ignites at 14 km and flies PEG's steering at
-11-15 deg angle of attack on the 140 kPa deg q-alpha load relief; the higher dynamic
-pressure leaves it less angle of attack, the path flattens further, the relief pins it at
-140 kPa deg while q grows from 9 to 35 kPa, and it dives into the ground under thrust.
+With the stage-1 program open loop (``[gnc] path_time_constant_s = 0``) and the true state,
+a pitch kick 0.08 deg (1.4 mrad) above the file's 0.30 deg still ends in an impact during
+the stage-2 burn: a change of the size of the HG1700's pad-levelling tilt (1 mrad, 1-sigma
+per axis: its 1 mg accelerometer bias over g).
 
-Closing stage 1 on the flight-path angle of the navigated velocity (the file's
-``path_time_constant_s = 5``, :mod:`hylaunch.gnc.guidance` path tracking) removes the
-sensitivity: the same navigation reaches orbit.
+On the HG1700 + magnetometer + radio altimeter navigation of seed 1 the open-loop program
+no longer fails: the upper stages' PEG (``q_blend_Pa = 0``, closed loop from ignition)
+absorbs the flatter stage-1 path and the flight reaches a 405.6 x 419.8 km orbit
+(inclination 44.988 deg; off target, the file's tolerance being 5 km). Flown with the file's
+stage-1 path tracking (``path_time_constant_s = 5``, :mod:`hylaunch.gnc.guidance`) the same
+navigation reaches 401.5 x 419.6 km. What the tracking still buys, from the two flights: the
+perigee error 5.6 -> 1.5 km, the peak q alpha 142.9 -> 140.0 kPa deg (the load relief
+commands 140), the drag loss 342 -> 313 m/s. What it does not change: the apogee, 419.8 /
+419.6 km in both against 404.3 km on the true state (the file's flight: 402.7 x 404.3 km,
+139.7 kPa deg, drag loss 312 m/s): that error comes from the navigation (insertion velocity
+error about 21 m/s in both), not from the stage-1 path.
 """
 
 from __future__ import annotations
@@ -55,12 +54,24 @@ def test_open_loop_stage1_fails_just_above_the_file_kick():
 
 @pytest.mark.slow
 def test_hg1700_magnetometer_flight_with_and_without_path_tracking():
-    """Regression, slow (about 60 s of CPU): the HG1700 + magnetometer + radio altimeter
-    navigation of seed 1 impacts in the stage-2 burn on the open-loop stage-1 program and
-    reaches the orbit with the stage-1 path tracking of the file."""
-    s = _fly(nav=MAG, tracking=False)
-    assert "impact during the stage-2 burn" in str(s["aborted"])
-    s = _fly(nav=MAG)
-    # an orbit (on target within 5 km or not: this navigation is judged within 30 km below)
-    assert s["viable_orbit"] and s["outcome_class"] in ("orbit", "off_target_orbit")
-    assert abs(s["perigee_km"] - 400.0) < 30.0 and abs(s["apogee_km"] - 400.0) < 30.0
+    """Regression, slow (about 110 s of CPU, two flights): the HG1700 + magnetometer + radio
+    altimeter navigation of seed 1 reaches the orbit on the open-loop stage-1 program and
+    with the file's path tracking; the tracking lowers the perigee error, the peak q alpha
+    and the drag loss, and leaves the navigation's apogee error as it is."""
+    open_loop = _fly(nav=MAG, tracking=False)
+    tracked = _fly(nav=MAG)
+    for s in (open_loop, tracked):
+        # an orbit (on target within 5 km or not: this navigation is judged within 30 km)
+        assert not s["aborted"], s["aborted"]
+        assert s["viable_orbit"] and s["outcome_class"] in ("orbit", "off_target_orbit")
+        assert abs(s["perigee_km"] - 400.0) < 30.0 and abs(s["apogee_km"] - 400.0) < 30.0
+    # the apogee error is the navigation's: 419.8 vs 419.6 km flown; 1 km is 7 times that
+    assert abs(open_loop["apogee_km"] - tracked["apogee_km"]) < 1.0
+    # perigee error 5.6 km open loop, 1.5 km tracked: the gain of 4.1 km, at least half of it
+    gain_km = abs(open_loop["perigee_km"] - 400.0) - abs(tracked["perigee_km"] - 400.0)
+    assert gain_km > 2.0, gain_km
+    # the load relief commands 140 kPa deg: tracked 139.96 stays within 0.5 of it, the open
+    # loop overshoots it by 2.9 (at least 1 asked)
+    assert tracked["max_q_alpha_kPa_deg"] < 140.5 < 141.0 < open_loop["max_q_alpha_kPa_deg"]
+    # drag loss 342 vs 313 m/s flown: at least half the 29 m/s saved
+    assert open_loop["dv_drag_loss_m_s"] - tracked["dv_drag_loss_m_s"] > 15.0
