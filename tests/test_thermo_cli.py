@@ -12,6 +12,7 @@ import json
 
 import pytest
 
+from cli_stderr import stderr_lines
 from hylaunch.cli import main
 from hylaunch.thermo import rocket_point
 from hylaunch.units import ATM
@@ -42,7 +43,7 @@ def test_bad_input_exits_2_with_one_line(capsys, args, message):
     """Error path: one line on stderr naming the problem, exit code 2, nothing on stdout."""
     code, out, err = _run(capsys, *args)
     assert code == 2
-    assert err.count("\n") == 1 and message in err
+    assert len(stderr_lines(err)) == 1 and message in err
     assert out == ""
 
 
@@ -59,7 +60,7 @@ def test_bad_sweep_writes_nothing(capsys, tmp_path, args, message):
     """Error path: a bad sweep exits 2 before anything is written to the output directory."""
     out_dir = tmp_path / "sweep"
     code, _, err = _run(capsys, "sweep", *args, "--out", str(out_dir))
-    assert code == 2 and err.count("\n") == 1 and message in err
+    assert code == 2 and len(stderr_lines(err)) == 1 and message in err
     assert not out_dir.exists()
 
 

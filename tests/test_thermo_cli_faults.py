@@ -14,6 +14,7 @@ import re
 
 import pytest
 
+from cli_stderr import stderr_lines
 from hylaunch.cli import main
 from hylaunch.thermo import rocket_point, stoichiometric_of
 from hylaunch.thermo.cea_adapter import pair_model
@@ -112,7 +113,7 @@ def test_bad_choice_exits_2_with_one_line(capsys, tmp_path, args, message):
     extra = ["--out", str(out_dir)] if args[0] == "sweep" else []
     code, out, err = _run(capsys, *args, *extra)
     assert code == 2
-    assert err.count("\n") == 1 and message in err, err
+    assert len(stderr_lines(err)) == 1 and message in err, err
     assert out == ""
     assert not out_dir.exists()
 

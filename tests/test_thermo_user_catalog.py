@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import pytest
 
+from cli_stderr import stderr_lines
 from hylaunch.cli import main
 from hylaunch.thermo import catalog, rocket_point, stoichiometric_of
 from hylaunch.units import ATM
@@ -85,7 +86,7 @@ def test_bad_user_file_exits_2(tmp_path, capsys, name, density, message):
     path = _write(tmp_path, name, density)
     code = main(["thermo", "--catalog", str(path), "point"])
     err = capsys.readouterr().err
-    assert code == 2 and err.count("\n") == 1 and message in err
+    assert code == 2 and len(stderr_lines(err)) == 1 and message in err
 
 
 def test_malformed_user_file(tmp_path, capsys):
@@ -109,4 +110,4 @@ def test_user_species_checked_before_cea(tmp_path, capsys, species, message):
     p.write_text(ENTRY.format(name="my-ethanol", density=789.0).replace("C2H5OH(L)", species))
     code = main(["thermo", "--catalog", str(p), "point"])
     err = capsys.readouterr().err
-    assert code == 2 and err.count("\n") == 1 and message in err
+    assert code == 2 and len(stderr_lines(err)) == 1 and message in err
