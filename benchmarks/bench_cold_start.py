@@ -14,12 +14,20 @@ against the first run once the kernel cache has been built (the install step of
 Process CPU (user + system of the child, ``resource.getrusage(RUSAGE_CHILDREN)``) and wall
 time of each run; the CPU column is the one to compare on a shared machine.
 
+Bytecode: an installed package has its modules compiled (``pip install`` writes the
+``.pyc`` files), so the children write and reuse bytecode in a private folder
+(``PYTHONPYCACHEPREFIX``, ``PYTHONDONTWRITEBYTECODE`` cleared): the cold run writes it, the
+built runs read it. ``--source-only`` keeps the caller's setting instead (with
+``PYTHONDONTWRITEBYTECODE=1`` every run compiles the package's sources, some 0.5 s of CPU).
+The value cache (:mod:`hylaunch._value_cache`: CoolProp's and astropy's values) goes beside
+the kernels under ``NUMBA_CACHE_DIR``, so the cold run starts without it too.
+
 ``--phases`` adds a third new process on the built cache that says where its CPU goes: the
 CLI's imports, the case load (validation and build), the flight, the analysis and outputs,
 and within them the kernels numba loads from its cache (count, CPU, per kernel), with the
 first import of each large third-party package and the process CPU at that moment.
 
-    python benchmarks/bench_cold_start.py [--phases] [FILE ...]
+    python benchmarks/bench_cold_start.py [--phases] [--source-only] [FILE ...]
 """
 
 from __future__ import annotations
@@ -37,9 +45,19 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def _run(file: str, cache: str) -> tuple[float, float, bool]:
-    """(CPU [s], wall [s], compile notice seen) of one CLI flight in a new process."""
+def _env(cache: str, bytecode: bool) -> dict[str, str]:
+    """The children's environment: the numba cache, and a private bytecode folder beside it
+    unless ``bytecode`` is False (the caller's setting then)."""
     env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+    if bytecode:
+        env.pop("PYTHONDONTWRITEBYTECODE", None)
+        env["PYTHONPYCACHEPREFIX"] = str(Path(cache) / "pycache")
+    return env
+
+
+def _run(file: str, cache: str, bytecode: bool = True) -> tuple[float, float, bool]:
+    """(CPU [s], wall [s], compile notice seen) of one CLI flight in a new process."""
+    env = _env(cache, bytecode)
     out = tempfile.mkdtemp(prefix="hylaunch-cold-")
     exe = Path(sys.executable).with_name("hylaunch")
     cli = str(exe) if exe.exists() else (shutil.which("hylaunch") or "hylaunch")
@@ -112,11 +130,11 @@ print("PHASES " + json.dumps(out), file=sys.stderr)
 """
 
 
-def _phases(file: str, cache: str) -> dict:
+def _phases(file: str, cache: str, bytecode: bool = True) -> dict:
     """Process CPU [s] of the CLI's phases in a new process on the built cache."""
     import json
 
-    env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+    env = _env(cache, bytecode)
     out = tempfile.mkdtemp(prefix="hylaunch-cold-")
     cmd = [sys.executable, "-c", _PHASES, "fly", file, "--out", out, "--json", "--no-plots"]
     p = subprocess.run(cmd, env=env, capture_output=True, text=True, check=False)
@@ -147,11 +165,20 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("files", nargs="*", default=[str(ROOT / "examples" / "seed_launcher.toml")])
     ap.add_argument("--phases", action="store_true", help="where the cached run's CPU goes")
+    ap.add_argument(
+        "--source-only", action="store_true", help="keep the caller's PYTHONDONTWRITEBYTECODE"
+    )
     args = ap.parse_args()
+    bytecode = not args.source_only
+    load = os.getloadavg() if hasattr(os, "getloadavg") else (float("nan"),) * 3
+    print(f"load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f}; bytecode "
+          + ("written and reused (private PYTHONPYCACHEPREFIX)" if bytecode
+             else f"as the caller's (PYTHONDONTWRITEBYTECODE="
+                  f"{os.environ.get('PYTHONDONTWRITEBYTECODE', '')!r})"))  # fmt: skip
     for f in args.files:
         cache = tempfile.mkdtemp(prefix="hylaunch-numba-")
-        cold = _run(f, cache)
-        built = _run(f, cache)
+        cold = _run(f, cache, bytecode)
+        built = _run(f, cache, bytecode)
         index = list(Path(cache).rglob("*.nbi"))
         # the kernels' folder under NUMBA_CACHE_DIR: hylaunch-<digest of their sources>
         where = sorted({p.relative_to(cache).parts[0] for p in index})
@@ -161,7 +188,7 @@ def main() -> None:
             print(f"  {label:<19} CPU {cpu:6.1f} s, wall {wall:6.1f} s{note}")
         print(f"  compiling costs {cold[0] - built[0]:.1f} s CPU once")
         if args.phases:
-            _print_phases(_phases(f, cache))
+            _print_phases(_phases(f, cache, bytecode))
 
 
 if __name__ == "__main__":
