@@ -52,8 +52,10 @@ class SimOptions:
         vehicle provides ``compiled()`` arrays and the environment has compiled models
         (``dopri54`` only), and for a flight without discrete components whose events all
         have a compiled form, the compiled loop that takes whole stretches of steps in one
-        call (:mod:`hylaunch.dynamics.fastloop`); False forces the general Python path.
-        Same results either way.
+        call (:mod:`hylaunch.dynamics.fastloop`), and for a flight with discrete components
+        one of which offers ``compiled_ticks`` (the launcher's flight software,
+        :mod:`hylaunch.gnc.fsw_tickloop`), its ticks between the Python ones in one call;
+        False forces the general Python path. Same results either way.
     """
 
     t_end_s: float
