@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from hylaunch.studies.optimal.ascent_run import time_to_apoapsis_s, two_body_arc
+from hylaunch.studies.optimal.ascent_run import perigee_radius_m, time_to_apoapsis_s, two_body_arc
 
 ROOT = Path(__file__).resolve().parents[1]
 MU = 3.986004418e14  # [m^3/s^2]
@@ -27,7 +27,9 @@ def _perigee_state(rp_m: float, ra_m: float):
 def test_time_to_apoapsis_is_kepler_closed_form():
     """Closed form (Kepler's equation, Curtis 3rd ed. eqs. 3.11, 3.14): just after the
     perigee the apoapsis is half a period away, pi sqrt(a^3 / mu); from the end of the
-    semi-minor axis (E = pi / 2) it is (pi / 2 + e) / n; descending or hyperbolic: 0."""
+    semi-minor axis (E = pi / 2) it is (pi / 2 + e) / n; from the mirror state descending
+    (E = -pi / 2, M = -pi / 2 + e) the next apoapsis is past the perigee, (3 pi / 2 - e) / n;
+    hyperbolic: 0."""
     rp, ra = 6.378e6 + 135e3, 6.378e6 + 400e3
     r, v, a = _perigee_state(rp, ra)
     e = (ra - rp) / (ra + rp)
@@ -40,8 +42,23 @@ def test_time_to_apoapsis_is_kepler_closed_form():
     y = two_body_arc(r, v, MU, np.array([t_b]))[0]
     assert np.linalg.norm(y[:3]) == pytest.approx(a, rel=1e-8)
     assert time_to_apoapsis_s(y[:3], y[3:], MU) == pytest.approx((math.pi / 2 + e) / n, rel=1e-7)
-    assert time_to_apoapsis_s(y[:3], -y[3:], MU) == 0.0
+    t_desc = (1.5 * math.pi - e) / n
+    assert time_to_apoapsis_s(y[:3], -y[3:], MU) == pytest.approx(t_desc, rel=1e-7)
     assert time_to_apoapsis_s(r, 2.0 * v, MU) == 0.0
+
+
+def test_perigee_radius_is_closed_form():
+    """Closed form (Curtis 3rd ed. eq. 2.73): the perigee radius a (1 - e) from any state of
+    the orbit (1e-9: the integrator's tolerances on the coast to E = pi / 2); an open orbit
+    has none (inf)."""
+    rp, ra = 6.378e6 + 135e3, 6.378e6 + 400e3
+    r, v, a = _perigee_state(rp, ra)
+    e = (ra - rp) / (ra + rp)
+    assert perigee_radius_m(r, v, MU) == pytest.approx(rp, rel=1e-12)
+    y = two_body_arc(r, v, MU, np.array([(math.pi / 2 - e) / math.sqrt(MU / a**3)]))[0]
+    assert perigee_radius_m(y[:3], y[3:], MU) == pytest.approx(rp, rel=1e-9)
+    assert perigee_radius_m(y[:3], -y[3:], MU) == pytest.approx(rp, rel=1e-9)
+    assert perigee_radius_m(r, 2.0 * v, MU) == math.inf
 
 
 def test_two_body_arc_conserves_energy_and_reaches_the_apoapsis():
@@ -67,14 +84,19 @@ def test_two_body_arc_conserves_energy_and_reaches_the_apoapsis():
 @pytest.mark.slow
 def test_guess_of_a_flight_that_burns_out_short_of_its_cutoff(tmp_path):
     """Regression: the shipped 400 km design with 60 kg more payload burns its stage 3 out
-    below the orbit (no cutoff event); the guess then cuts off 3 % of that burn before the
-    burnout, coasts on the two-body arc from there to its apoapsis and resumes the motor
-    clock in the circularisation, every phase with increasing times."""
+    far below the orbit (no cutoff event). 3 % of that burn before the burnout it already
+    descends (flight-path angle -2.5 deg) on an orbit whose perigee is inside the Earth, so
+    that state has no apoapsis ahead; the guess then moves its cutoff back to the latest
+    whole second of the burn whose two-body coast has one, coasts from there to that
+    apoapsis and resumes the motor clock in the circularisation, every phase with
+    increasing times. (On this design every payload tried that misses the cutoff, 27.5, 28,
+    30, 45, 55 and 70 kg, descends there with its perigee below the ground: the flight tops
+    out during the burn.)"""
     from hylaunch.cases.launcher import fly_launcher, load_launcher
     from hylaunch.io.config import read_toml
     from hylaunch.io.toml_write import toml_document
     from hylaunch.studies.optimal import ascent_run as AR
-    from hylaunch.studies.optimal.ascent_ocp import I_TAU, AscentOptions, sequence
+    from hylaunch.studies.optimal.ascent_ocp import I_M, I_TAU, AscentOptions, sequence
     from hylaunch.studies.optimal.launcher3dof import burns_from_stack
 
     src = ROOT / "examples" / "sized" / "400km" / "sized_launcher.toml"
@@ -94,12 +116,32 @@ def test_guess_of_a_flight_that_burns_out_short_of_its_cutoff(tmp_path):
     by = {s.name: g for s, g in zip(segs, gs, strict=True)}
     for g in gs:
         assert np.all(np.diff(g.t_s) > 0.0)
+    mu, r_surf = case.environment.planet.gm_m3_s2, case.environment.planet.b_m
+    conf = next(s.conf for s in segs if s.name == "s3_burn")
     t_ig = AR.ignition_times(segs)[3]
-    t_cut = ev["stage3_burnout"] - AR.CUTOFF_GUESS_FRACTION * (ev["stage3_burnout"] - t_ig)
+    t_nom = ev["stage3_burnout"] - AR.CUTOFF_GUESS_FRACTION * (ev["stage3_burnout"] - t_ig)
+
+    def state(t):
+        return AR._sample(flight.result, conf, np.array([t]))[0][0]
+
+    # the premise: at the nominal guessed cutoff the state descends, perigee below ground
+    x = state(t_nom)
+    assert x[:3] @ x[3:6] < 0.0 and AR.perigee_radius_m(x[:3], x[3:6], mu) < r_surf
     coast, circ = by["s3_coast_to_apoapsis"], by["s3_circularisation"]
-    assert coast.t_s[0] == pytest.approx(t_cut)
+    t_cut = coast.t_s[0]
+    k = round(t_nom - t_cut)
+    assert k >= 1 and t_cut == pytest.approx(t_nom - k)  # whole seconds back
     assert by["s3_burn"].t_s[-1] == pytest.approx(t_cut)
+    x = state(t_cut)
+    assert x[:3] @ x[3:6] > 0.0  # ascending: its apoapsis is ahead
+    x1 = state(t_cut + 1.0)  # the second after it has none (at least one second on)
+    assert not (
+        AR.time_to_apoapsis_s(x1[:3], x1[3:6], mu) >= 1.0
+        and (x1[:3] @ x1[3:6] > 0.0 or AR.perigee_radius_m(x1[:3], x1[3:6], mu) >= r_surf)
+    )
     r, v = coast.x[-1, :3], coast.x[-1, 3:6]
-    assert abs(r @ v) / (np.linalg.norm(r) * np.linalg.norm(v)) < 1e-6  # at its apoapsis
+    # at its apoapsis: the radial velocity 1e-6 of the speed (integrator tolerances)
+    assert abs(r @ v) / (np.linalg.norm(r) * np.linalg.norm(v)) < 1e-6
+    assert np.allclose(coast.x[:, I_M], x[6])  # the mass held on the coast
     assert circ.x[0, I_TAU] == pytest.approx(t_cut - t_ig)
     assert circ.t_s[-1] - circ.t_s[0] == pytest.approx(AR.CIRCULARISATION_GUESS_S)

@@ -150,37 +150,78 @@ def two_body_arc(r_I, v_I, mu_m3_s2: float, t: np.ndarray) -> np.ndarray:
 def time_to_apoapsis_s(r_I, v_I, mu_m3_s2: float) -> float:
     """Time [s] from (r_I, v_I) to the next apoapsis of its two-body orbit (Kepler's
     equation, Curtis, *Orbital Mechanics for Engineering Students*, 3rd ed., eqs. 3.11 and
-    3.14); 0 when it is descending or the orbit is not closed."""
+    3.14; the eccentric anomaly from e cos E = 1 - r / a and e sin E = r.v / sqrt(mu a),
+    Vallado, *Fundamentals of Astrodynamics and Applications*, 4th ed., eq. 2-68): a
+    descending state's next apoapsis is the one after its perigee; 0 when the orbit is not
+    closed (a >= 0 fails) or circular to 1e-9."""
     r_I, v_I = np.asarray(r_I, float), np.asarray(v_I, float)
     r, v2 = float(np.linalg.norm(r_I)), float(v_I @ v_I)
     a = 1.0 / (2.0 / r - v2 / mu_m3_s2)
-    if a <= 0.0 or float(r_I @ v_I) <= 0.0:
+    if a <= 0.0 or not math.isfinite(a):
         return 0.0
-    e_vec = ((v2 - mu_m3_s2 / r) * r_I - float(r_I @ v_I) * v_I) / mu_m3_s2
+    rv = float(r_I @ v_I)
+    e_vec = ((v2 - mu_m3_s2 / r) * r_I - rv * v_I) / mu_m3_s2
     e = float(np.linalg.norm(e_vec))
     if e < 1e-9:
         return 0.0
-    cos_E = min(max((1.0 - r / a) / e, -1.0), 1.0)
-    E = math.acos(cos_E)  # ascending: 0 < E < pi
+    # atan2 keeps E accurate near the apsides, where acos(cos E) loses half the digits
+    E = math.atan2(rv / math.sqrt(mu_m3_s2 * a), 1.0 - r / a)  # (-pi, pi]: < 0 descending
     n = math.sqrt(mu_m3_s2 / a**3)
     return (math.pi - (E - e * math.sin(E))) / n
+
+
+def perigee_radius_m(r_I, v_I, mu_m3_s2: float) -> float:
+    """Perigee radius [m] of the two-body orbit through (r_I, v_I), a (1 - e) (Curtis,
+    3rd ed., eq. 2.73 with h^2 / mu = a (1 - e^2)); inf when it is not closed."""
+    r_I, v_I = np.asarray(r_I, float), np.asarray(v_I, float)
+    r, v2 = float(np.linalg.norm(r_I)), float(v_I @ v_I)
+    a = 1.0 / (2.0 / r - v2 / mu_m3_s2)
+    if a <= 0.0 or not math.isfinite(a):
+        return math.inf
+    h2 = float(np.sum(np.cross(r_I, v_I) ** 2))
+    e = math.sqrt(max(1.0 - h2 / (mu_m3_s2 * a), 0.0))
+    return a * (1.0 - e)
 
 
 def _coast_guess(case, flight, segs, ev, k_last):
     """(cutoff time, apoapsis time, states at the cutoff) for a 6-DOF flight that burnt its
     last stage out without a cutoff: the cutoff :data:`CUTOFF_GUESS_FRACTION` of that
-    stage's burn before the burnout, the apoapsis that of the two-body coast from there
-    (at least one second on); None when the flight has no burnout of that stage."""
+    stage's burn before the burnout, the apoapsis the next one of the two-body coast from
+    there (past its perigee when the state descends; at least one second on). When that
+    coast has no apoapsis ahead (an open orbit, or descending with its perigee below the
+    planet's polar radius: the arc meets the ground first), the cutoff moves back, in whole
+    seconds of the burn, to the latest state whose coast has one. None when the flight has
+    no burnout of that stage; SimulationError when no state of the burn has an apoapsis
+    ahead."""
     t_bo = ev.get(f"stage{k_last}_burnout")
     t_ig = ignition_times(segs).get(k_last)
     burn = [s for s in segs if s.stage == k_last and s.name == f"s{k_last}_burn"]
     if t_bo is None or t_ig is None or not burn or t_bo <= t_ig:
         return None
     t_cut = t_bo - CUTOFF_GUESS_FRACTION * (t_bo - t_ig)
-    xs, _ = _sample(flight.result, burn[0].conf, np.array([t_cut]))
-    mu = case.environment.planet.gm_m3_s2
-    t_apo = t_cut + max(time_to_apoapsis_s(xs[0, 0:3], xs[0, 3:6], mu), 1.0)
-    return t_cut, t_apo, xs[0]
+    planet = case.environment.planet
+    mu = planet.gm_m3_s2
+    # the polar radius, the smallest of the ellipsoid: a perigee below it is below the
+    # ground wherever it falls
+    r_surf = float(planet.b_m)
+    ts = np.concatenate([[t_cut], t_cut - np.arange(1.0, t_cut - t_ig, 1.0)])  # latest first
+    xs, _ = _sample(flight.result, burn[0].conf, ts)
+    for t, x in zip(ts, xs, strict=True):
+        r_I, v_I = x[0:3], x[3:6]
+        dt = time_to_apoapsis_s(r_I, v_I, mu)  # 0: not closed (or circular)
+        if dt >= 1.0 and (float(r_I @ v_I) > 0.0 or perigee_radius_m(r_I, v_I, mu) >= r_surf):
+            return float(t), float(t) + dt, x
+    r_I, v_I = xs[0, 0:3], xs[0, 3:6]
+    r, v = float(np.linalg.norm(r_I)), float(np.linalg.norm(v_I))
+    gamma_deg = math.degrees(math.asin(max(-1.0, min(1.0, float(r_I @ v_I) / (r * v)))))
+    r_p = perigee_radius_m(r_I, v_I, mu)
+    raise SimulationError(
+        f"initial guess: no state of stage {k_last}'s burn ({t_ig:.1f} to {t_bo:.1f} s) of "
+        f"the 6-DOF flight has an apoapsis ahead to coast to (at the guessed cutoff "
+        f"t = {t_cut:.1f} s: radius {r / 1e3:.1f} km, flight-path angle {gamma_deg:+.2f} "
+        f"deg, perigee radius {r_p / 1e3:.0f} km against the surface's {r_surf / 1e3:.0f} "
+        f"km); give the phase times (times=) or a guess flight that reaches its cutoff"
+    )
 
 
 def guess_from_flight(
