@@ -145,3 +145,71 @@ def test_guess_of_a_flight_that_burns_out_short_of_its_cutoff(tmp_path):
     assert np.allclose(coast.x[:, I_M], x[6])  # the mass held on the coast
     assert circ.x[0, I_TAU] == pytest.approx(t_cut - t_ig)
     assert circ.t_s[-1] - circ.t_s[0] == pytest.approx(AR.CIRCULARISATION_GUESS_S)
+
+
+def _burnout_flight(t_s, r_I, v_I):
+    """A stand-in for a 6-DOF flight whose stage 2 burns out at t_s[-1] on the given arc
+    (the parts of the result the guess samples), with its case and phase sequence."""
+    from types import SimpleNamespace as NS
+
+    from hylaunch.earth.constants import WGS84
+    from hylaunch.studies.optimal.ascent_ocp import Seg
+
+    n = len(t_s)
+    traj = NS(
+        t_s=t_s, r_I=r_I, v_I=v_I, mass_kg=np.full(n, 100.0), q_BI=np.tile([1.0, 0, 0, 0], (n, 1))
+    )
+    result = NS(phases=[NS(traj=traj, model=NS(config=NS(index=1)))], traj=traj)
+    case = NS(environment=NS(planet=WGS84))
+    segs = [Seg("s2_burn", 1, None, "free", 2, float(t_s[0]), None)]
+    ev = {"stage2_burnout": float(t_s[-1])}
+    return case, NS(result=result), segs, ev
+
+
+def _suborbital(E0_rad: float, dt_s: float):
+    """Two-body arc of 120 x -3000 km (perigee far inside the Earth) from eccentric anomaly
+    E0 for dt_s, sampled every 0.05 s; its (a, e, n)."""
+    rp, ra = 3.0e6, 6.378e6 + 120e3
+    a, e = 0.5 * (rp + ra), (ra - rp) / (ra + rp)
+    n = math.sqrt(MU / a**3)
+    r, v, _ = _perigee_state(rp, ra)
+    t0 = (E0_rad - e * math.sin(E0_rad)) / n  # from the perigee (Kepler's equation)
+    y0 = two_body_arc(r, v, MU, np.array([t0]))[0]
+    t = np.arange(0.0, dt_s + 1e-9, 0.05)
+    ys = two_body_arc(y0[:3], y0[3:], MU, t)
+    return t, ys, (a, e, n)
+
+
+def test_guessed_cutoff_moves_back_to_a_state_with_an_apoapsis_ahead():
+    """Closed form (Kepler's equation, Curtis 3rd ed. eq. 3.14): a stage burning out 40 s
+    past the apoapsis of a suborbital arc (perigee inside the Earth): the 3 % cutoff guess
+    descends with no apoapsis ahead; the cutoff moves back by whole seconds to the latest
+    state at least 1 s before the apoapsis, and the guessed apoapsis time is the arc's own
+    (1e-3 s: the states are interpolated on a 0.05 s grid)."""
+    from hylaunch.studies.optimal import ascent_run as AR
+
+    _, e, n = _suborbital(0.0, 0.0)[2]
+    E0 = math.pi / 2
+    t_apo = (math.pi - (E0 - e * math.sin(E0))) / n  # from E0 to the apoapsis
+    t, ys, _ = _suborbital(E0, t_apo + 40.0)
+    case, flight, segs, ev = _burnout_flight(t, ys[:, :3], ys[:, 3:])
+    t_nom = t[-1] * (1.0 - AR.CUTOFF_GUESS_FRACTION)
+    assert t_nom > t_apo  # the premise: the nominal guess is past the apoapsis
+    t_cut, t_ap, x_cut = AR._coast_guess(case, flight, segs, ev, 2)
+    k = math.ceil(t_nom - (t_apo - 1.0))  # seconds back to the first state >= 1 s before
+    assert t_cut == pytest.approx(t_nom - k, abs=1e-9)
+    assert t_ap == pytest.approx(t_apo, abs=1e-3)
+    assert x_cut[:3] @ x_cut[3:6] > 0.0
+
+
+def test_guess_says_when_no_state_of_the_burn_has_an_apoapsis_ahead():
+    """Invariant: a burn wholly past the apoapsis of an arc whose perigee is inside the
+    Earth has no state to coast to an apoapsis from: one SimulationError naming the stage's
+    burn and the perigee."""
+    from hylaunch.errors import SimulationError
+    from hylaunch.studies.optimal import ascent_run as AR
+
+    t, ys, _ = _suborbital(math.pi + 0.2, 60.0)
+    case, flight, segs, ev = _burnout_flight(t, ys[:, :3], ys[:, 3:])
+    with pytest.raises(SimulationError, match=r"no state of stage 2's burn .*perigee radius"):
+        AR._coast_guess(case, flight, segs, ev, 2)
