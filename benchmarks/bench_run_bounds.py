@@ -3,8 +3,9 @@
 For every ``simulate()`` call made by the shipped example flights (the launchers, the
 sounding rocket and the verification cases) this prints the steps taken per second of
 simulated time and the smallest step size the error control asked for after a rejected step,
-relative to the run's span, against the bounds (``STEPS_PER_S`` steps per simulated second
-after ``STEPS_GRACE``; the floor ``H_FLOOR_REL`` of the span). docs/robustness.md quotes its
+relative to the run's span (the flight software's ticks on their Python path, which takes
+the same steps as the compiled one), against the bounds (``STEPS_PER_S`` steps per simulated
+second after ``STEPS_GRACE``; the floor ``H_FLOOR_REL`` of the span). docs/robustness.md quotes its
 output.
 
     python benchmarks/bench_run_bounds.py
@@ -46,8 +47,17 @@ def main() -> None:
     def simulate(vehicle, x0, environment, options, *a, **k):
         runs.append({"t0": options.t0_s, "t": options.t0_s, "span": options.t_end_s
                      - options.t0_s, "steps": 0, "h_min": math.inf})  # fmt: skip
-        return real_simulate(vehicle, x0, environment, options, *a, **k)
+        traj = real_simulate(vehicle, x0, environment, options, *a, **k)
+        if runs[-1]["steps"] == 0 and len(traj.t_s) > 1:
+            # no output grid: record() is not called, every accepted step end is a sample
+            runs[-1]["steps"], runs[-1]["t"] = len(traj.t_s) - 1, float(traj.t_s[-1])
+        return traj
 
+    # the flight software's compiled stretches take the same steps as its Python path (bit for
+    # bit), but their rejected steps never reach the Python step-size function watched here
+    from hylaunch.gnc import fsw_tickloop
+
+    fsw_tickloop.ENABLED = False
     sim_mod.new_step_size = new_step_size
     sim_mod._record_outputs = record
     sim_mod.simulate = simulate
