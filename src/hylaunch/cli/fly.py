@@ -14,7 +14,6 @@ and why, and the manifest last, then exits 3 with the message (time, phase, quan
 from __future__ import annotations
 
 import json
-import os
 import sys
 import time
 from contextlib import contextmanager
@@ -23,7 +22,7 @@ from typing import Annotated
 
 import typer
 
-from hylaunch.cli.options import status
+from hylaunch.cli.options import output_folder, status
 from hylaunch.errors import InputError, SimulationError
 from hylaunch.io.manifest import begin_outputs, write_manifest
 
@@ -31,22 +30,6 @@ from hylaunch.io.manifest import begin_outputs, write_manifest
 # not on target within the file's mission.*_tolerance_* keys, or not reached, an impact
 # during a burn, no lift-off; hylaunch.analysis.outcome): outputs written, exit 4.
 EXIT_MISSION_NOT_ACHIEVED = 4
-
-
-def output_folder(text: str) -> Path:
-    """The ``--out`` folder, checked before any work: a name is given, and it is (or can be
-    created as) a writable folder. Errors are one line naming ``--out``."""
-    if not text.strip():
-        raise InputError("--out = '': must name an output folder")
-    out = Path(text)
-    if out.exists() and not out.is_dir():
-        raise InputError(f"--out = {text!r}: exists and is not a folder")
-    parent = next((p for p in (out, *out.parents) if p.exists()), Path("."))
-    if not parent.is_dir():
-        raise InputError(f"--out = {text!r}: {parent} is not a folder")
-    if not os.access(parent, os.W_OK | os.X_OK):
-        raise InputError(f"--out = {text!r}: {parent} is not writable")
-    return out
 
 
 def write_outputs(

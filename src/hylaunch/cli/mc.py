@@ -76,7 +76,7 @@ def mc(
     as_json: Annotated[bool, typer.Option("--json", help="print the statistics as JSON")] = False,
 ) -> None:
     """Fly N dispersed flights of FILE and write the runs table, statistics, plots and KML."""
-    from hylaunch.cli.fly import output_folder
+    from hylaunch.cli.options import output_folder
     from hylaunch.io.config import check_file
     from hylaunch.studies.montecarlo.dispersions import load_campaign
     from hylaunch.studies.montecarlo.report import write_report
