@@ -53,8 +53,7 @@ BOUND_CLASSES = (*ORBIT_CLASSES[:4], *TRANSFER_CLASSES)
 ACHIEVED = ("orbit", "transfer_on_target", "nominal")
 
 #: default tolerances of an orbit on target [km, km, deg]: the acceptance of the closed-loop
-#: guidance's tests and robustness table (docs/guidance.md, docs/gnc_loop.md), which the
-#: shipped 400 km examples meet (402.3-403.3 x 403.6-404.5 km, within 0.002 deg of 45 deg)
+#: guidance's tests and robustness table (docs/guidance.md, docs/gnc_loop.md)
 DEFAULT_PERIGEE_TOLERANCE_KM = 5.0
 DEFAULT_APOGEE_TOLERANCE_KM = 5.0
 DEFAULT_INCLINATION_TOLERANCE_DEG = 0.05
