@@ -32,20 +32,25 @@ class TickLog:
         "guidance_cutoff_speed_m_s", "ullage_N", "qbar_Pa", "alpha_total_deg", "rcs_empty",
     )  # fmt: skip
 
+    def _predicted_cutoff(self, sol) -> tuple[float, float]:
+        """Altitude above the equatorial radius [m] and speed [m/s] of the cutoff predicted
+        by the guidance solution ``sol`` (NaN without one), computed once per solution."""
+        if not sol:
+            return (math.nan, math.nan)
+        hit = getattr(self, "_cut_log", None)
+        if hit is None or hit[0] is not sol:
+            hit = (sol, (np.linalg.norm(sol.r_cut_I) - self.env.planet.a_m,
+                         float(np.linalg.norm(sol.v_cut_I))))  # fmt: skip
+            self._cut_log = hit
+        return hit[1]
+
     def _log_tick(self, t, cfg, sp, deltas, new_cmd, al, m_cmd, err, on, thr0, ull, fc, empty):
         """Append the autopilot tick's row (:attr:`COLUMNS`, SI and radians) to ``log``,
         its phase kind (the ``mode`` column) to ``log_mode``;
         ``sat_*`` flags an axis whose moment fell short of the demand or whose vane
         command was clipped to its stop or rate limit (the RCS making up the rest)."""
         sol = self.peg_sol if sp.kind == "peg" else None
-        cut = (math.nan, math.nan)
-        if sol:  # the predicted cutoff's altitude and speed, once per guidance solution
-            hit = getattr(self, "_cut_log", None)
-            if hit is None or hit[0] is not sol:
-                hit = (sol, (np.linalg.norm(sol.r_cut_I) - self.env.planet.a_m,
-                             float(np.linalg.norm(sol.v_cut_I))))  # fmt: skip
-                self._cut_log = hit
-            cut = hit[1]
+        cut = self._predicted_cutoff(sol)
         sat, clip, sv = al.saturated, al.clipped, self.servo
         self.log_mode.append(sp.kind)
         self.log.append((

@@ -337,14 +337,7 @@ def replay(fsw, v: list, has_v: bool, delay: float, T: float):
     f.act_cmds.append(cmd)
     # FlightSoftware._log_tick, the same row
     sol = f.peg_sol if sp.kind == "peg" else None
-    cut = (math.nan, math.nan)
-    if sol:
-        hit = getattr(f, "_cut_log", None)
-        if hit is None or hit[0] is not sol:
-            hit = (sol, (np.linalg.norm(sol.r_cut_I) - f.env.planet.a_m,
-                         float(np.linalg.norm(sol.v_cut_I))))  # fmt: skip
-            f._cut_log = hit
-        cut = hit[1]
+    cut = f._predicted_cutoff(sol)
     f.log_mode.append(sp.kind)
     f.log.append((
         t, sp.cfg.stage or 0, *deltas[0], *new_cmd, e[1], e[3], e[5], e[7],
