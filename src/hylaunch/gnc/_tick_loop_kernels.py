@@ -259,6 +259,21 @@ def tick(t, x, sv, qc, st_a, st_b, kk, cs, rec, mas, grid, rows, cdc_s, ds, ep, 
 
 
 @_jit
+def _commit_step(nout, t1, y1, xn, fn, n1, tbuf, xbuf, x, f0, iv, g_prev, g_new, n, n_ev):
+    """Keep an accepted step: its sample (t1, y1) in the buffers, the normalised state xn
+    and its derivative fn as the next step's start, the step count n1 and the event values."""
+    tbuf[nout] = t1
+    for j in range(n):
+        xbuf[nout, j] = y1[j]
+        x[j] = xn[j]
+        f0[j] = fn[j]
+    iv[I_NOUT] = nout + 1
+    iv[I_STEPS] = n1
+    for i in range(n_ev):
+        g_prev[i] = g_new[i]
+
+
+@_jit
 def run_ticks(x, f0, fs, iv, sv, qc, st_a, st_b, kk, cs, rec, mas, grid, rows, cdc_s, ds,
               ev_kind, ev_p, ev_dir, armed, g_prev, cv, tau, dl, ep, at, wt, lp, mt, mm, ag,
               ar, vd, fkn, cdc, tbuf, xbuf, rows_out, k, y1, g_new):  # fmt: skip
@@ -326,15 +341,7 @@ def run_ticks(x, f0, fs, iv, sv, qc, st_a, st_b, kk, cs, rec, mas, grid, rows, c
             # the guidance ticks at the step's end: the step is committed, the components'
             # ticks, f0 and the step-size update are Python's (h, the rejected flag and
             # err_prev stay those of the top of the iteration)
-            tbuf[nout] = t1
-            for j in range(n):
-                xbuf[nout, j] = y1[j]
-                x[j] = xn[j]
-                f0[j] = fn[j]
-            iv[I_NOUT] = nout + 1
-            iv[I_STEPS] = n1
-            for i in range(n_ev):
-                g_prev[i] = g_new[i]
+            _commit_step(nout, t1, y1, xn, fn, n1, tbuf, xbuf, x, f0, iv, g_prev, g_new, n, n_ev)
             fs[F_T] = t1
             fs[F_H_TRY], fs[F_ERR] = h_try, err
             return TAIL
@@ -362,15 +369,7 @@ def run_ticks(x, f0, fs, iv, sv, qc, st_a, st_b, kk, cs, rec, mas, grid, rows, c
             row[R_SAMPLE] = nout
             ticked = True
         # commit the iteration
-        tbuf[nout] = t1
-        for j in range(n):
-            xbuf[nout, j] = y1[j]
-            x[j] = xn[j]
-            f0[j] = fn[j]
-        iv[I_NOUT] = nout + 1
-        iv[I_STEPS] = n1
-        for i in range(n_ev):
-            g_prev[i] = g_new[i]
+        _commit_step(nout, t1, y1, xn, fn, n1, tbuf, xbuf, x, f0, iv, g_prev, g_new, n, n_ev)
         if ticked:
             for j in range(sv.shape[0]):
                 sv[j] = svn[j]
